@@ -1,0 +1,7 @@
+add_executable(scanmend main.cpp)
+target_link_libraries(scanmend PRIVATE scanmend::scanmend CLI11::CLI11)
+target_compile_options(scanmend PRIVATE -Wall -Wextra)
+target_compile_definitions(scanmend PRIVATE SCANMEND_VERSION="${PROJECT_VERSION}")
+if(SCANMEND_INSTALL)
+  install(TARGETS scanmend RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

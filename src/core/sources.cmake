@@ -1,0 +1,3 @@
+scanmend_add_module(core
+  SOURCES core/error.cpp core/point_cloud.cpp
+  DEPENDS Eigen3::Eigen)

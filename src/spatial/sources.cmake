@@ -1,0 +1,3 @@
+scanmend_add_module(spatial
+  SOURCES spatial/kd_tree.cpp
+  DEPENDS scanmend_core nanoflann::nanoflann OpenMP::OpenMP_CXX)

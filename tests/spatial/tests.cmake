@@ -1,0 +1,1 @@
+scanmend_add_test(spatial_test SOURCES spatial/kd_tree_test.cpp DEPENDS scanmend_spatial)
