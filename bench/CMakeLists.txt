@@ -6,7 +6,7 @@ function(scanmend_add_benchmark name)
   target_compile_definitions(${name} PRIVATE SCANMEND_DEFAULT_DATA_DIR="${SCANMEND_DATA_DIR}")
 endfunction()
 
-foreach(module io spatial geometry render detect fill)
+foreach(module io spatial geometry render detect select align fill)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/bench.cmake)
     include(${module}/bench.cmake)
   endif()
