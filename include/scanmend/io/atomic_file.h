@@ -9,8 +9,12 @@
 
 namespace scanmend {
 
-/// Writes `bytes` to `path` atomically. Throws ProcessingError on failure (the temporary file is
-/// removed).
+/// Writes `bytes` to `path` atomically: a temporary file with a unique name
+/// (".<name>.tmp-<pid>-<n>-<tag>", created with O_EXCL) in the same folder is written, fsync'ed
+/// and renamed over `path`, so `path` holds either its old content or all of `bytes`, never a
+/// part. Replacing an existing file keeps its permissions. On any failure (folder missing,
+/// disk full, rename refused...) the temporary file is removed and ProcessingError is thrown
+/// with one line "cannot write <path>: <reason>".
 void write_file_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);
 
