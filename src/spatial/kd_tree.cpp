@@ -1,6 +1,8 @@
 #include "scanmend/spatial/kd_tree.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include <nanoflann.hpp>
 
@@ -23,18 +25,45 @@ struct SpanAdaptor {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, SpanAdaptor>,
                                                  SpanAdaptor, 3, Index>;
 
-// Equal distances are ordered by index so that neighbour lists are deterministic.
-void sort_ties(Index* idx, float* d2, std::size_t n) {
-  for (std::size_t i = 1; i < n; ++i) {
-    if (d2[i] == d2[i - 1] && idx[i] < idx[i - 1]) {
-      std::size_t j = i;
-      while (j > 0 && d2[j] == d2[j - 1] && idx[j] < idx[j - 1]) {
-        std::swap(idx[j], idx[j - 1]);
-        --j;
-      }
-    }
+// nanoflann's k-nearest result set, but ordered by (distance, index): among points at equal
+// distance the lower index wins, also at the k-th place, so the neighbour set is the one a
+// brute-force sort would give and does not depend on the tree's traversal order. That makes
+// the first m neighbours of a k-query equal to an m-query, and every result independent of
+// the thread count. worstDist() is nudged one ulp up once full, so that nanoflann still offers
+// points (and visits cells) tied with the current k-th distance.
+class TieBreakingKnnResult {
+ public:
+  TieBreakingKnnResult(std::size_t capacity, Index* indices, float* dists)
+      : capacity_(capacity), indices_(indices), dists_(dists) {}
+
+  std::size_t size() const { return count_; }
+  bool full() const { return count_ == capacity_; }
+  float worstDist() const {
+    return full() ? std::nextafter(dists_[capacity_ - 1], std::numeric_limits<float>::max())
+                  : std::numeric_limits<float>::max();
   }
-}
+  bool addPoint(float dist, Index index) {
+    if (full() && !precedes(dist, index, dists_[capacity_ - 1], indices_[capacity_ - 1]))
+      return true;
+    std::size_t i = count_ < capacity_ ? count_++ : capacity_ - 1;
+    for (; i > 0 && precedes(dist, index, dists_[i - 1], indices_[i - 1]); --i) {
+      dists_[i] = dists_[i - 1];
+      indices_[i] = indices_[i - 1];
+    }
+    dists_[i] = dist;
+    indices_[i] = index;
+    return true;
+  }
+
+ private:
+  static bool precedes(float d, Index i, float d2, Index i2) {
+    return d < d2 || (d == d2 && i < i2);
+  }
+  std::size_t capacity_;
+  std::size_t count_ = 0;
+  Index* indices_;
+  float* dists_;
+};
 
 }  // namespace
 
@@ -56,9 +85,9 @@ KdTree& KdTree::operator=(KdTree&&) noexcept = default;
 std::size_t KdTree::knn(const Vec3f& query, std::size_t k, Index* indices,
                         float* sq_distances) const {
   if (k == 0 || points_.empty()) return 0;
-  const std::size_t n = impl_->tree.knnSearch(query.data(), k, indices, sq_distances);
-  sort_ties(indices, sq_distances, n);
-  return n;
+  TieBreakingKnnResult result(k, indices, sq_distances);
+  impl_->tree.findNeighbors(result, query.data(), nanoflann::SearchParams());
+  return result.size();
 }
 
 std::size_t KdTree::knn(const Vec3f& query, std::size_t k, std::vector<Neighbor>& out) const {
@@ -90,11 +119,15 @@ std::size_t KdTree::radius(const Vec3f& query, float radius, std::vector<Neighbo
   return out.size();
 }
 
+std::span<const Index> KdTree::leaf_order() const {
+  return impl_->tree.vAcc;
+}
+
 Neighbor KdTree::nearest(const Vec3f& query) const {
   SCANMEND_CHECK(!points_.empty(), "nearest() on an empty kd-tree");
   Index i = 0;
   float d2 = 0;
-  impl_->tree.knnSearch(query.data(), 1, &i, &d2);
+  knn(query, 1, &i, &d2);
   return {i, d2};
 }
 
