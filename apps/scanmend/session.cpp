@@ -1,0 +1,99 @@
+#include "session.h"
+
+#include <cstdio>
+#include <iostream>
+
+#include <omp.h>
+#include <sys/resource.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include "scanmend/io/atomic_file.h"
+#include "scanmend/io/read_point_cloud.h"
+#include "terminal_progress.h"
+
+namespace scanmend::cli {
+
+void Session::add_global_options(CLI::App& app) {
+  app.add_flag("-q,--quiet", options.quiet, "No progress or messages on stderr (warnings stay)");
+  app.add_option("--threads", options.threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stats", options.stats_path,
+                 "Write stage timings and peak memory to this JSON file");
+  app.add_option("--max-points", options.max_points,
+                 "Refuse inputs with more points than this (protects memory)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--nan-error", options.nonfinite_is_error,
+               "Treat NaN/Inf points as an error instead of dropping them");
+  app.add_flag("--keep-duplicates", options.keep_duplicates,
+               "Keep points with identical positions instead of merging them");
+}
+
+void Session::start() {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  if (!options.quiet && ::isatty(STDERR_FILENO)) progress_ = make_terminal_progress();
+}
+
+void Session::info(const std::string& message) const {
+  if (!options.quiet) std::cerr << message << '\n';
+}
+
+void Session::warn(const std::string& message) const {
+  std::cerr << "scanmend: warning: " << message << '\n';
+}
+
+void Session::begin_stage(std::string name) {
+  if (!open_stage_.empty()) end_stage();
+  open_stage_ = std::move(name);
+  stage_start_ = std::chrono::steady_clock::now();
+}
+
+void Session::end_stage() {
+  if (open_stage_.empty()) return;
+  const double s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start_).count();
+  stages_.push_back({std::move(open_stage_), s});
+  open_stage_.clear();
+}
+
+ReadResult Session::read_input(const std::filesystem::path& path) {
+  ReadOptions ro;
+  ro.max_points = options.max_points;
+  ro.nonfinite_is_error = options.nonfinite_is_error;
+  ro.merge_duplicates = !options.keep_duplicates;
+  ro.progress = progress_;
+  begin_stage("read");
+  ReadResult result = read_point_cloud(path, ro);
+  end_stage();
+  for (const auto& w : result.diagnostics.warnings)
+    warn(path.string() + ": " + w);
+  if (result.diagnostics.dropped_nonfinite)
+    warn(path.string() + ": dropped " + std::to_string(result.diagnostics.dropped_nonfinite) +
+         " points with NaN/Inf coordinates");
+  if (result.diagnostics.merged_duplicates)
+    info(path.string() + ": merged " + std::to_string(result.diagnostics.merged_duplicates) +
+         " duplicate points");
+  return result;
+}
+
+double peak_rss_mb() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+void Session::write_stats() const {
+  if (options.stats_path.empty()) return;
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : stages_)
+    stages.push_back({{"name", s.name}, {"seconds", s.seconds}});
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
+  const nlohmann::json j = {{"stages", stages},
+                            {"seconds_total", total},
+                            {"peak_rss_mb", peak_rss_mb()},
+                            {"threads", omp_get_max_threads()}};
+  write_file_atomically(options.stats_path, j.dump(2) + "\n");
+}
+
+}  // namespace scanmend::cli

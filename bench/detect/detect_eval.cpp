@@ -1,0 +1,363 @@
+// Acceptance measurements of hole detection (issue 3): punched holes on the closed models with
+// and without noise, zero holes on the complete models, the real holes of the scans, orientation
+// against the mesh normals, and timings. Prints one line per case.
+//
+//   detect_eval [DATA_DIR] [--dump DIR] [--only NAME]
+//
+// --dump writes each punched cloud (x y z, binary PLY) and its ground truth (centre, radius per
+// hole) to DIR for the Open3D comparison script (bench/detect/open3d_boundary.py).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "scanmend/detect/detect_holes.h"
+#include "scanmend/geometry/estimate_normals.h"
+#include "scanmend/geometry/orient_normals.h"
+#include "scanmend/io/ply.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
+#include "scanmend/spatial/spacing.h"
+
+using namespace scanmend;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TrueHole {
+  Vec3f center;
+  float radius;
+  std::vector<Vec3f> removed;
+};
+
+float mean_nn(const std::vector<Vec3f>& pts) {
+  const KdTree tree(pts);
+  return estimate_spacing(tree).mean_nn;
+}
+
+// Punches `count` ball holes of radius 2–7 % of the diagonal, centred on points, far apart,
+// keeping only disc-like ones (removed patch nearly flat and in one piece).
+std::vector<TrueHole> punch(PointCloud& cloud, int count, std::uint32_t seed) {
+  const auto box = bounding_box(cloud);
+  const float diag = box.diagonal().norm();
+  std::mt19937 rng(seed);
+  std::vector<TrueHole> holes;
+  for (int attempt = 0; attempt < 4000 && int(holes.size()) < count; ++attempt) {
+    const Vec3f c = cloud.positions[rng() % cloud.size()];
+    const float r = diag * (0.02f + 0.05f * float(rng() % 1000) / 1000.0f);
+    bool far = true;
+    for (const auto& h : holes)
+      far = far && (h.center - c).norm() > 2.5f * (h.radius + r);
+    if (!far) continue;
+    std::vector<Index> inside;
+    for (Index i = 0; i < cloud.size(); ++i)
+      if ((cloud.positions[i] - c).norm() < r) inside.push_back(i);
+    if (inside.size() < 30) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (Index i : inside)
+      mean += cloud.positions[i].cast<double>();
+    mean /= double(inside.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (Index i : inside) {
+      const Eigen::Vector3d d = cloud.positions[i].cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    const auto ev = es.eigenvalues();
+    if (ev[0] / ev.sum() > 0.03) continue;  // not disc-like
+    // One piece: the removed points are connected at 3 spacings.
+    std::vector<Vec3f> sub;
+    for (Index i : inside)
+      sub.push_back(cloud.positions[i]);
+    const KdTree st(sub);
+    const float s = estimate_spacing(st).median_kth;
+    std::vector<char> seen(sub.size(), 0);
+    std::vector<Index> stack{0};
+    seen[0] = 1;
+    std::size_t reached = 1;
+    std::vector<Neighbor> nb;
+    while (!stack.empty()) {
+      const Index u = stack.back();
+      stack.pop_back();
+      st.radius(sub[u], 3 * s, nb);
+      for (auto& q : nb)
+        if (!seen[q.index]) {
+          seen[q.index] = 1;
+          ++reached;
+          stack.push_back(q.index);
+        }
+    }
+    if (reached != sub.size()) continue;
+    TrueHole th{c, r, sub};
+    std::vector<char> drop(cloud.size(), 0);
+    for (Index i : inside)
+      drop[i] = 1;
+    std::vector<Index> keep;
+    for (Index i = 0; i < cloud.size(); ++i)
+      if (!drop[i]) keep.push_back(i);
+    cloud = select_points(cloud, keep);
+    holes.push_back(std::move(th));
+  }
+  return holes;
+}
+
+struct Scores {
+  int true_holes = 0, detected = 0, matched = 0;
+  double bprec = 0, brec = 0;
+};
+
+Scores score(const PointCloud& cloud, const std::vector<TrueHole>& truth,
+             const HoleDetectionResult& res, float s) {
+  Scores sc;
+  sc.true_holes = int(truth.size());
+  sc.detected = int(res.holes.size());
+  std::vector<char> used(res.holes.size(), 0);
+  for (const auto& t : truth) {
+    int best = -1;
+    float bd = 0.5f * t.radius;
+    for (std::size_t i = 0; i < res.holes.size(); ++i) {
+      const float d = (res.holes[i].center - t.center).norm();
+      if (!used[i] && d <= bd) {
+        bd = d;
+        best = int(i);
+      }
+    }
+    if (best >= 0) {
+      used[std::size_t(best)] = 1;
+      ++sc.matched;
+    } else if (std::getenv("DETECT_VERBOSE")) {
+      // Why a true hole was missed: how much of its rim passed the open-fan test.
+      const KdTree rt(t.removed);
+      std::size_t rim = 0, flagged = 0;
+      for (Index i = 0; i < cloud.size(); ++i)
+        if (std::sqrt(rt.nearest(cloud.positions[i]).sq_distance) <= 1.5f * s) {
+          ++rim;
+          flagged += res.boundary_flags[i] ? 1 : 0;
+        }
+      std::printf("   missed r %.4f: rim %zu flagged %.2f\n", t.radius, rim,
+                  rim ? double(flagged) / double(rim) : 0.0);
+    }
+  }
+  // Boundary: removed points of all holes; the true rim is the kept points within 1.5 s of a
+  // removed point; a detected point is correct within 2 s of a removed point.
+  std::vector<Vec3f> removed;
+  for (const auto& t : truth)
+    removed.insert(removed.end(), t.removed.begin(), t.removed.end());
+  if (removed.empty()) return sc;
+  const KdTree rt(removed);
+  std::vector<Index> detected;
+  for (const auto& h : res.holes)
+    detected.insert(detected.end(), h.boundary.begin(), h.boundary.end());
+  std::size_t good = 0;
+  for (Index i : detected)
+    if (std::sqrt(rt.nearest(cloud.positions[i]).sq_distance) <= 2 * s) ++good;
+  sc.bprec = detected.empty() ? 0 : double(good) / double(detected.size());
+  std::vector<Vec3f> dpts;
+  for (Index i : detected)
+    dpts.push_back(cloud.positions[i]);
+  std::size_t rim = 0, hit = 0;
+  if (!dpts.empty()) {
+    const KdTree dt(dpts);
+    for (Index i = 0; i < cloud.size(); ++i) {
+      if (std::sqrt(rt.nearest(cloud.positions[i]).sq_distance) > 1.5f * s) continue;
+      ++rim;
+      if (std::sqrt(dt.nearest(cloud.positions[i]).sq_distance) <= 2 * s) ++hit;
+    }
+  }
+  sc.brec = rim ? double(hit) / double(rim) : 0;
+  return sc;
+}
+
+void add_noise(PointCloud& cloud, float sigma, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> g(0.0f, sigma);
+  for (auto& p : cloud.positions)
+    p += Vec3f(g(rng), g(rng), g(rng));
+}
+
+// Per-vertex normals from the mesh faces (area weighted), the reference orientation.
+std::vector<Vec3f> mesh_normals(const PointCloud& cloud) {
+  std::vector<Vec3f> nrm(cloud.size(), Vec3f::Zero());
+  for (const auto& t : cloud.triangles) {
+    const Vec3f f = (cloud.positions[t[1]] - cloud.positions[t[0]])
+                        .cross(cloud.positions[t[2]] - cloud.positions[t[0]]);
+    for (Index v : t)
+      nrm[v] += f;
+  }
+  return nrm;
+}
+
+double agreement(const std::vector<Vec3f>& a, const std::vector<Vec3f>& ref) {
+  std::size_t ok = 0, total = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (ref[i].squaredNorm() == 0 || a[i].squaredNorm() == 0) continue;
+    ++total;
+    if (a[i].dot(ref[i]) > 0) ++ok;
+  }
+  return total ? double(ok) / double(total) : 0;
+}
+
+// Options from the environment (DETECT_FAN, DETECT_EMPTY, DETECT_CELL, DETECT_COVER), for tuning.
+DetectOptions options_from_env() {
+  DetectOptions o;
+  if (const char* v = std::getenv("DETECT_FAN")) o.fan_angle_deg = std::stof(v);
+  if (const char* v = std::getenv("DETECT_EMPTY")) o.min_empty_ratio = std::stof(v);
+  if (const char* v = std::getenv("DETECT_CELL")) o.cell_factor = std::stof(v);
+  if (const char* v = std::getenv("DETECT_COVER")) o.min_rim_coverage = std::stof(v);
+  if (const char* v = std::getenv("DETECT_FAR")) o.connect_far_space = std::stoi(v) != 0;
+  if (const char* v = std::getenv("DETECT_TWO")) o.require_two_sides = std::stoi(v) != 0;
+  if (const char* v = std::getenv("DETECT_M26")) o.membrane_26_connected = std::stoi(v) != 0;
+  if (const char* v = std::getenv("DETECT_WEDGE")) o.membrane_angle_deg = std::stof(v);
+  return o;
+}
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void write_xyz_ply(const fs::path& path, const PointCloud& cloud) {
+  std::ofstream out(path, std::ios::binary);
+  out << "ply\nformat binary_little_endian 1.0\nelement vertex " << cloud.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const auto& p : cloud.positions)
+    out.write(reinterpret_cast<const char*>(p.data()), 12);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path data = SCANMEND_DEFAULT_DATA_DIR;
+  fs::path dump;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--dump" && i + 1 < argc)
+      dump = argv[++i];
+    else if (a == "--only" && i + 1 < argc)
+      only = argv[++i];
+    else
+      data = a;
+  }
+  Scores total[2];
+  int cases[2] = {0, 0};
+  for (const char* name : {"bunny_closed", "armadillo", "rocker_arm"}) {
+    if (!only.empty() && only != name) continue;
+    const PointCloud model = read_ply(data / (std::string(name) + ".ply")).cloud;
+    const float s = mean_nn(model.positions);
+    {
+      double t = now();
+      const auto res = detect_holes(model, options_from_env());
+      t = now() - t;
+      const auto ref = mesh_normals(model);
+      PointCloud tmp = model;
+      const KdTree tree(tmp.positions);
+      const KnnGraph g = build_knn_graph(tree, 16);
+      auto ne = estimate_normals(tmp, g);
+      orient_normals_mst(tmp, g, ne.normals);
+      std::printf(
+          "%s complete: points %zu holes %zu border %zu (%.2fs) cell %.5f s %.5f | orientation "
+          "agreeing with mesh: labels %.4f (by labels %zu) mst %.4f\n",
+          name, model.size(), res.holes.size(), res.border.size(), t, res.cell_size, s,
+          agreement(res.oriented_normals, ref), res.diagnostics.oriented_by_labels,
+          agreement(ne.normals, ref));
+      for (const auto& h : res.holes)
+        std::printf("   false hole r %.4f pts %zu conf %.2f saddle %.4f\n", h.radius,
+                    h.boundary.size(), h.confidence, h.saddle_distance);
+    }
+    for (int trial = 0; trial < 3; ++trial)
+      for (int noisy = 0; noisy < 2; ++noisy) {
+        PointCloud cloud = model;
+        cloud.triangles.clear();
+        const auto truth = punch(cloud, 4, 1234u + std::uint32_t(trial) * 77u);
+        if (noisy) add_noise(cloud, 0.3f * s, 99u + std::uint32_t(trial));
+        double t = now();
+        const auto res = detect_holes(cloud, options_from_env());
+        t = now() - t;
+        const Scores sc = score(cloud, truth, res, s);
+        std::printf(
+            "%s trial %d noise %.1fs: true %d detected %d matched %d | boundary prec %.3f rec "
+            "%.3f | %.2fs\n",
+            name, trial, noisy ? 0.3 : 0.0, sc.true_holes, sc.detected, sc.matched, sc.bprec,
+            sc.brec, t);
+        if (std::getenv("DETECT_VERBOSE"))
+          std::printf(
+              "   rejected: shallow %zu small %zu one-sided %zu coverage %zu empty %zu border "
+              "%zu\n",
+              res.diagnostics.rejected_membranes, res.diagnostics.rejected_small,
+              res.diagnostics.rejected_one_sided, res.diagnostics.rejected_coverage,
+              res.diagnostics.rejected_empty, res.diagnostics.border_membranes);
+        for (const auto& h : res.holes) {
+          float bd = 1e9f;
+          for (const auto& tr : truth)
+            bd = std::min(bd, (h.center - tr.center).norm() / tr.radius);
+          std::printf("   hole r %.4f pts %zu conf %.2f closed %d off %.2f\n", h.radius,
+                      h.boundary.size(), h.confidence, int(h.closed), bd);
+        }
+        Scores& tt = total[noisy];
+        ++cases[noisy];
+        tt.true_holes += sc.true_holes;
+        tt.detected += sc.detected;
+        tt.matched += sc.matched;
+        tt.bprec += sc.bprec;
+        tt.brec += sc.brec;
+        if (!dump.empty()) {
+          fs::create_directories(dump);
+          const std::string stem =
+              std::string(name) + "_t" + std::to_string(trial) + "_n" + std::to_string(noisy);
+          write_xyz_ply(dump / (stem + ".ply"), cloud);
+          std::ofstream gt(dump / (stem + ".truth"));
+          gt << s << "\n";
+          for (const auto& h : truth) {
+            gt << h.center.x() << ' ' << h.center.y() << ' ' << h.center.z() << ' ' << h.radius
+               << ' ' << h.removed.size();
+            for (const auto& p : h.removed)
+              gt << ' ' << p.x() << ' ' << p.y() << ' ' << p.z();
+            gt << "\n";
+          }
+        }
+      }
+  }
+  for (int noisy = 0; noisy < 2; ++noisy) {
+    const Scores& tt = total[noisy];
+    if (!tt.true_holes) continue;
+    std::printf(
+        "TOTAL noise %.1fs: recall %.3f precision %.3f boundary precision %.3f recall %.3f (mean "
+        "over %d cases)\n",
+        noisy ? 0.3 : 0.0, double(tt.matched) / tt.true_holes,
+        tt.detected ? double(tt.matched) / tt.detected : 0.0, tt.bprec / cases[noisy],
+        tt.brec / cases[noisy], cases[noisy]);
+  }
+  for (const char* name : {"bunny_scan", "room_fragment_rgb", "kinect_tabletop_rgb", "dragon"}) {
+    if (!only.empty() && only != name) continue;
+    const PointCloud cloud = read_ply(data / (std::string(name) + ".ply")).cloud;
+    double t = now();
+    const auto res = detect_holes(cloud, options_from_env());
+    t = now() - t;
+    const auto& d = res.diagnostics;
+    std::printf(
+        "%s: points %zu holes %zu border %zu | %.2fs (spacing %.2f boundary %.2f field %.2f flood "
+        "%.2f holes %.2f) cells %zu blocks %zu/%zu maxima %zu passages %zu leaks %zu membranes "
+        "%zu\n",
+        name, cloud.size(), res.holes.size(), res.border.size(), t, d.seconds_spacing,
+        d.seconds_boundary, d.seconds_field, d.seconds_flood, d.seconds_holes, d.stored_cells,
+        d.stored_blocks, d.total_blocks, d.maxima, d.passages, d.leaks, d.membranes);
+    std::printf(
+        "   rejected: shallow %zu small %zu one-sided %zu coverage %zu empty %zu border %zu\n",
+        d.rejected_membranes, d.rejected_small, d.rejected_one_sided, d.rejected_coverage,
+        d.rejected_empty, d.border_membranes);
+    for (const auto& h : res.holes)
+      std::printf("   hole %d centre (%.4f %.4f %.4f) r %.4f pts %zu conf %.2f closed %d\n", h.id,
+                  h.center.x(), h.center.y(), h.center.z(), h.radius, h.boundary.size(),
+                  h.confidence, int(h.closed));
+  }
+  return 0;
+}

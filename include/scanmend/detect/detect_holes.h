@@ -1,0 +1,130 @@
+#pragma once
+// Automatic hole detection on raw, unoriented, noisy point sets (paper §4): an unsigned distance
+// field on a sparse blocked grid, active contours grown furthest-first from its maxima and from
+// the outer bounding space, and the open-fan boundary test at the places where the contours
+// meet across a gap of the surface. See docs/detect.md for the method and its measurements.
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "scanmend/core/point_cloud.h"
+#include "scanmend/core/progress.h"
+#include "scanmend/core/types.h"
+
+namespace scanmend {
+
+struct DetectOptions {
+  /// Grid cell size (world units). 0: `cell_factor` × the sampling spacing (the median distance
+  /// to the 6th neighbour), raised when needed so the grid's longest side has at most
+  /// `max_grid_cells` cells.
+  float cell_size = 0;
+  /// Cell size in spacings when cell_size is 0. 1.5 measured best (docs/detect.md): smaller lets
+  /// gaps between scan lines leak the fronts, larger hides holes under ~3 spacings.
+  float cell_factor = 1.5f;
+  /// Upper bound on cells along the grid's longest side when cell_size is 0 (bounds memory on
+  /// very dense scans; the smallest detectable hole then grows with the scan's extent).
+  int max_grid_cells = 1024;
+  /// Neighbours of the open-fan test and of the PCA tangent planes.
+  std::size_t boundary_k = 16;
+  /// Open-fan threshold (degrees): a point whose widest empty angular sector on its tangent
+  /// plane exceeds it is a boundary point.
+  float fan_angle_deg = 110.0f;
+  /// Holes wider than this radius (world units) are not looked for; the grid's band around the
+  /// surface is sized from it (inf: the band is max_band_cells wide).
+  float max_hole_radius = std::numeric_limits<float>::infinity();
+  /// Band half-width cap in cells: the distance field is stored only this far from the surface.
+  int max_band_cells = 24;
+  /// Half-angle (degrees) of the wedge around a boundary point's tangent plane whose cells form
+  /// the membrane: the continuation of the sheet across the gap, allowing for the rim's tilt on
+  /// curved surfaces.
+  float membrane_angle_deg = 20.0f;
+  /// Group membrane cells by 26-connectivity (true) or 6-connectivity (false).
+  bool membrane_26_connected = true;
+  /// Holes whose boundary has fewer points are dropped.
+  std::size_t min_hole_points = 8;
+  /// Smallest hole: the distance value (in cells) at the hole's saddle must reach this. The
+  /// paper's fronts cannot tell a gap of one cell from the sampling itself.
+  float min_saddle_cells = 2.0f;
+  /// A membrane is a hole only when its rim points cover at least this fraction of the angular
+  /// sectors around its centre (a rim all around the gap, not a tip or a crease).
+  float min_rim_coverage = 0.6f;
+  /// A hole's centre must be at least this fraction of its radius from every sample (the gap is
+  /// empty); 0 disables the test.
+  float min_empty_ratio = 0.5f;
+  /// Let the fronts run through the space beyond the band (one plateau at +inf, the paper's
+  /// "outer bounding space"). Off, the fronts stay in the band, so the two sides of an open
+  /// sheet stay apart and a hole in it separates two fronts like a hole in a closed surface.
+  bool connect_far_space = false;
+  /// A hole's membrane must separate two different fronts (inside and outside, or the two sides
+  /// of an open sheet). A membrane with the same front on both sides spans no gap of the sheet:
+  /// it runs out into the air from a crease or a thin tip.
+  bool require_two_sides = false;
+  /// Report the outer border of open scans as a hole too (it is always in `border`).
+  bool include_border = false;
+  /// Statistical outlier removal (k = 16, 3 σ) before anything else; removed points are never
+  /// boundary points.
+  bool remove_outliers = true;
+  ProgressCallback progress;  ///< stages "spacing", "boundary test", "distance field", "flood"
+};
+
+/// One detected hole. Indices refer to the input cloud (cloud.source_index_of maps them to
+/// file order).
+struct Hole {
+  int id = 0;
+  std::vector<Index> boundary;    ///< boundary points ∂Υ, increasing
+  std::vector<Index> loop_order;  ///< the same points ordered around the hole (see `closed`)
+  bool closed = false;            ///< loop_order goes once around the hole
+  Vec3f center = Vec3f::Zero();   ///< centroid of the boundary points
+  Vec3f normal = Vec3f::UnitZ();  ///< unit normal of the boundary's best-fit plane, outward
+  float radius = 0;               ///< mean distance of the boundary points to the centre
+  float area = 0;                 ///< area enclosed by loop_order (vector area of the polygon)
+  /// In [0, 1]: rim coverage × agreement of the rim normals with the hole normal × whether the
+  /// contours met here from two different sides of the surface.
+  float confidence = 0;
+  float saddle_distance = 0;  ///< distance field value at the hole's saddle (world units)
+};
+
+struct DetectDiagnostics {
+  std::size_t points_used = 0;         ///< points after outlier removal
+  std::size_t outliers = 0;            ///< points removed as outliers
+  std::size_t boundary_points = 0;     ///< points passing the open-fan test anywhere
+  int grid_dims[3] = {0, 0, 0};        ///< grid size in cells
+  std::size_t stored_blocks = 0;       ///< 8³ blocks held (the sparse grid)
+  std::size_t total_blocks = 0;        ///< blocks a dense grid would hold
+  std::size_t stored_cells = 0;        ///< cells held
+  std::size_t occupied_cells = 0;      ///< cells holding points
+  int band_cells = 0;                  ///< band half-width in cells
+  std::size_t maxima = 0;              ///< fronts launched: local maxima and far regions
+  std::size_t passages = 0;            ///< front collisions at d ≥ min_saddle_cells (merged)
+  std::size_t leaks = 0;               ///< collisions below min_saddle_cells (not merged)
+  std::size_t membrane_cells = 0;      ///< cells of the membranes spanning surface gaps
+  std::size_t membranes = 0;           ///< membrane components
+  std::size_t rejected_membranes = 0;  ///< membranes too shallow (saddle < min_saddle_cells)
+  std::size_t rejected_small = 0;      ///< gaps with fewer than min_hole_points rim points
+  std::size_t rejected_coverage = 0;   ///< gaps whose rim does not go around them
+  std::size_t rejected_one_sided = 0;  ///< gaps with the same front on both sides
+  std::size_t rejected_empty = 0;      ///< gaps with samples near their centre
+  std::size_t border_membranes = 0;    ///< gaps running out to the far space (borders)
+  std::size_t oriented_by_labels = 0;  ///< normals oriented directly by inside/outside labels
+  double seconds_spacing = 0, seconds_boundary = 0, seconds_field = 0, seconds_flood = 0,
+         seconds_holes = 0, seconds_total = 0;
+};
+
+struct HoleDetectionResult {
+  std::vector<Hole> holes;    ///< by decreasing radius; ids 0.. in that order
+  std::vector<Index> border;  ///< outer border points of an open scan, increasing (not holes)
+  float spacing = 0;          ///< sampling spacing used (median 6th-neighbour distance)
+  float mean_nn = 0;          ///< mean nearest-neighbour distance (the benchmark's s)
+  float cell_size = 0;        ///< grid cell size used
+  /// #P unit normals consistently oriented outward by the inside/outside labelling of the flood
+  /// (propagated along neighbours where the labels do not decide); outliers get (0, 0, 0).
+  std::vector<Vec3f> oriented_normals;
+  std::vector<char> boundary_flags;  ///< #P 1 for points passing the open-fan test
+  DetectDiagnostics diagnostics;
+};
+
+/// Detects the holes of `cloud` (positions only are read; #P ≥ 1).
+HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& options = {});
+
+}  // namespace scanmend

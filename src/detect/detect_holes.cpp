@@ -1,0 +1,642 @@
+#include "scanmend/detect/detect_holes.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include <Eigen/Eigenvalues>
+
+#include "scanmend/core/error.h"
+#include "scanmend/detect/boundary_curves.h"
+#include "scanmend/detect/open_fan.h"
+#include "scanmend/geometry/remove_outliers.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
+#include "scanmend/spatial/spacing.h"
+#include "sparse_grid.h"
+
+namespace scanmend {
+namespace {
+
+using detail::kNoPoint;
+using detail::kOutside;
+using detail::kUnstored;
+using detail::SparseGrid;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t i) {
+    while (parent[i] != i)
+      i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b) std::swap(a, b);
+    parent[a] = b;
+  }
+};
+
+constexpr int kFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
+// The flood's nodes: stored cells, then one node per unstored block (those are all "far"), then
+// the space past the grid's bounding box.
+struct FloodNodes {
+  const SparseGrid& grid;
+  std::uint32_t outside() const { return std::uint32_t(grid.cell_count() + grid.block_count()); }
+  // Node of the cell at (x, y, z): a stored cell, its unstored block, or the outside.
+  std::uint32_t node(int x, int y, int z) const {
+    const std::int64_t c = grid.cell(x, y, z);
+    if (c >= 0) return std::uint32_t(c);
+    if (c == kOutside) return outside();
+    return std::uint32_t(grid.cell_count() +
+                         std::size_t(grid.block_linear(x >> 3, y >> 3, z >> 3)));
+  }
+};
+
+struct PlaneFit {
+  Vec3f center;
+  Vec3f normal;
+  Vec3f u, v;
+};
+
+PlaneFit fit_plane(std::span<const Vec3f> pts, std::span<const Index> ids) {
+  Vec3d mean = Vec3d::Zero();
+  for (const Index i : ids)
+    mean += pts[i].cast<double>();
+  mean /= double(std::max<std::size_t>(1, ids.size()));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Index i : ids) {
+    const Vec3d d = pts[i].cast<double>() - mean;
+    cov.noalias() += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+  PlaneFit fit;
+  fit.center = mean.cast<float>();
+  fit.normal = solver.eigenvectors().col(0).cast<float>().normalized();
+  fit.u = solver.eigenvectors().col(2).cast<float>().normalized();
+  fit.v = fit.normal.cross(fit.u);
+  return fit;
+}
+
+// Fraction of 36 angular sectors around `fit.center` in the fitted plane holding a point.
+float angular_coverage(std::span<const Vec3f> pts, std::span<const Index> ids,
+                       const PlaneFit& fit) {
+  constexpr int sectors = 36;
+  char hit[sectors] = {};
+  for (const Index i : ids) {
+    const Vec3f d = pts[i] - fit.center;
+    const float a = std::atan2(d.dot(fit.v), d.dot(fit.u));
+    const int s = int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors);
+    hit[std::clamp(s, 0, sectors - 1)] = 1;
+  }
+  return float(std::count(hit, hit + sectors, 1)) / float(sectors);
+}
+
+// One connected set of membrane cells: where the fronts stopped in a gap of the surface.
+struct Membrane {
+  std::vector<Index> rim;           // distinct nearest samples of its cells (all boundary points)
+  float saddle = 0;                 // largest distance value inside it
+  Vec3f saddle_at = Vec3f::Zero();  // centre of the cell holding it
+  bool touches_far = false;
+  std::vector<std::uint32_t> sides;  // distinct flood regions touching it
+};
+
+}  // namespace
+
+HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& options) {
+  const auto t_start = Clock::now();
+  SCANMEND_CHECK(!cloud.empty(), "detect_holes: empty cloud");
+  SCANMEND_CHECK(options.cell_factor > 0 && options.max_grid_cells >= 8 &&
+                     options.max_band_cells >= 4 && options.boundary_k >= 3,
+                 "detect_holes: bad options");
+  HoleDetectionResult result;
+  DetectDiagnostics& diag = result.diagnostics;
+  const std::size_t n_input = cloud.size();
+
+  // --- Outliers, spacing -------------------------------------------------------------------
+  auto t0 = Clock::now();
+  if (options.progress) options.progress("spacing", 0.0);
+  std::vector<Index> kept;  // working point j is input point kept[j]
+  if (options.remove_outliers && n_input > 32) {
+    const KdTree full(cloud.positions);
+    OutlierOptions oo;
+    oo.k = 16;
+    oo.std_ratio = 3.0f;
+    const OutlierResult sor = remove_statistical_outliers(full, oo);
+    // On evenly sampled surfaces σ is tiny, and the points of a hole's rim (neighbours on one
+    // side only, score ~1.3× the mean) exceed mean + 3σ: they must stay. An outlier must also
+    // score more than twice the mean neighbour distance.
+    std::vector<char> drop(n_input, 0);
+    std::vector<Neighbor> nb;
+    for (const Index i : sor.outliers) {
+      const std::size_t m = full.knn(cloud.positions[i], oo.k + 1, nb);
+      double sum = 0;
+      for (std::size_t j = 1; j < m; ++j)
+        sum += std::sqrt(double(nb[j].sq_distance));
+      if (m > 1 && sum / double(m - 1) > 2.0 * double(sor.mean_distance)) drop[i] = 1;
+    }
+    for (Index i = 0; i < n_input; ++i)
+      if (!drop[i]) kept.push_back(i);
+  } else {
+    kept.resize(n_input);
+    std::iota(kept.begin(), kept.end(), Index(0));
+  }
+  diag.outliers = n_input - kept.size();
+  diag.points_used = kept.size();
+  std::vector<Vec3f> pts(kept.size());
+  for (std::size_t j = 0; j < kept.size(); ++j)
+    pts[j] = cloud.positions[kept[j]];
+  const std::size_t n = pts.size();
+  const KdTree tree(pts);
+  const SpacingStats spacing = estimate_spacing(tree);
+  result.spacing = spacing.median_kth;
+  result.mean_nn = spacing.mean_nn;
+  result.oriented_normals.assign(n_input, Vec3f::Zero());
+  result.boundary_flags.assign(n_input, 0);
+  diag.seconds_spacing = seconds_since(t0);
+  if (n < 4 || !(spacing.median_kth > 0)) {
+    diag.seconds_total = seconds_since(t_start);
+    return result;
+  }
+
+  // --- Open-fan test on every point (§4): the rims the membranes will be made of -----------
+  t0 = Clock::now();
+  if (options.progress) options.progress("boundary test", 0.0);
+  const KnnGraph graph = build_knn_graph(tree, options.boundary_k);
+  OpenFanOptions fan_options;
+  fan_options.k = options.boundary_k;
+  fan_options.gap_angle_deg = options.fan_angle_deg;
+  const OpenFanResult fan = open_fan_test(pts, graph, {}, fan_options);
+  diag.boundary_points = fan.boundary_points.size();
+  diag.seconds_boundary = seconds_since(t0);
+
+  // --- Sparse distance field ------------------------------------------------------------
+  t0 = Clock::now();
+  if (options.progress) options.progress("distance field", 0.0);
+  Vec3f lo = pts[0], hi = pts[0];
+  for (const Vec3f& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  float h = options.cell_size > 0 ? options.cell_size : options.cell_factor * spacing.median_kth;
+  if (options.cell_size <= 0) h = std::max(h, (hi - lo).maxCoeff() / float(options.max_grid_cells));
+  int band = options.max_band_cells;
+  if (std::isfinite(options.max_hole_radius) && options.max_hole_radius > 0)
+    band = std::min(band, int(std::ceil(1.6f * options.max_hole_radius / h)) + 3);
+  band = std::max(band, int(std::ceil(options.min_saddle_cells)) + 3);
+  const SparseGrid grid(pts, h, band);
+  result.cell_size = h;
+  for (int a = 0; a < 3; ++a)
+    diag.grid_dims[a] = grid.dims[a];
+  diag.stored_blocks = grid.block_of_slot.size();
+  diag.total_blocks = grid.block_count();
+  diag.stored_cells = grid.cell_count();
+  diag.occupied_cells = grid.occupied_count;
+  diag.band_cells = band;
+  const std::size_t cells = grid.cell_count();
+
+  // Membrane cells: empty cells whose nearest sample is a boundary point and which lie near that
+  // point's tangent plane, i.e. in the continuation of the surface sheet across its gap. The
+  // fronts may not cross them; they are the design notes' "membrane" of a hole or a border.
+  const float sin_wedge = std::sin(options.membrane_angle_deg * std::numbers::pi_v<float> / 180.0f);
+  std::vector<char> membrane(cells, 0);
+#pragma omp parallel for schedule(static, 4096)
+  for (std::ptrdiff_t ci = 0; ci < std::ptrdiff_t(cells); ++ci) {
+    const std::size_t c = std::size_t(ci);
+    if (grid.occupied[c] || grid.src[c] == kNoPoint || !fan.boundary[grid.src[c]]) continue;
+    int x, y, z;
+    grid.coords(c, x, y, z);
+    const Vec3f d = grid.center(x, y, z) - pts[grid.src[c]];
+    const float off = std::abs(d.dot(fan.normals[grid.src[c]]));
+    if (off <= std::max(0.75f * h, d.norm() * sin_wedge)) membrane[c] = 1;
+  }
+  diag.membrane_cells = std::size_t(std::count(membrane.begin(), membrane.end(), 1));
+  diag.seconds_field = seconds_since(t0);
+
+  // --- Active contours (§4, after Xie et al.): fronts from every maximum of the field and from
+  // the far space, grown furthest-first. A bucket queue (h/8 wide) over all empty cells in
+  // decreasing distance stands for the heap: a cell with no reached neighbour is a maximum and
+  // launches a front; a cell reached by several fronts is a collision, kept with its distance.
+  t0 = Clock::now();
+  if (options.progress) options.progress("flood", 0.0);
+  const FloodNodes nodes{grid};
+  UnionFind uf(std::size_t(nodes.outside()) + 1);
+  std::vector<char> reached(cells, 0);
+  // Far space: unstored blocks, cells beyond the band, and the outside are one plateau at +inf.
+  if (options.connect_far_space) {
+    const std::int64_t bx = grid.bdims[0], by = grid.bdims[1], bz = grid.bdims[2];
+    for (std::int64_t b = 0; b < std::int64_t(grid.block_count()); ++b) {
+      if (grid.slot_of_block[std::size_t(b)] >= 0) continue;
+      const std::int64_t x = b % bx, y = b / bx % by, z = b / (bx * by);
+      const std::uint32_t me = std::uint32_t(cells + std::size_t(b));
+      if (x == 0 || y == 0 || z == 0 || x == bx - 1 || y == by - 1 || z == bz - 1)
+        uf.unite(me, nodes.outside());
+      const std::int64_t next[3] = {b + 1, b + bx, b + bx * by};
+      const bool ok[3] = {x + 1 < bx, y + 1 < by, z + 1 < bz};
+      for (int a = 0; a < 3; ++a)
+        if (ok[a] && grid.slot_of_block[std::size_t(next[a])] < 0)
+          uf.unite(me, std::uint32_t(cells + std::size_t(next[a])));
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (grid.occupied[c] || membrane[c] || std::isfinite(grid.dist[c])) continue;
+      reached[c] = 1;
+      int x, y, z;
+      grid.coords(c, x, y, z);
+      for (const auto& f : kFace) {
+        const std::uint32_t nb = nodes.node(x + f[0], y + f[1], z + f[2]);
+        if (nb < cells && (grid.occupied[nb] || membrane[nb] || std::isfinite(grid.dist[nb])))
+          continue;
+        uf.unite(std::uint32_t(c), nb);
+      }
+    }
+  }
+  const float quantum = h / 8.0f;
+  const std::size_t nbuckets = std::size_t(float(band) * 8.0f) + 2;
+  std::vector<std::vector<std::uint32_t>> order(nbuckets);
+  for (std::size_t c = 0; c < cells; ++c)
+    if (!grid.occupied[c] && !membrane[c] && std::isfinite(grid.dist[c]))
+      order[std::min(nbuckets - 1, std::size_t(grid.dist[c] / quantum))].push_back(
+          std::uint32_t(c));
+  {
+    std::vector<std::uint32_t> roots;
+    for (std::size_t b = nbuckets; b-- > 0;) {
+      for (const std::uint32_t c : order[b]) {
+        int x, y, z;
+        grid.coords(c, x, y, z);
+        roots.clear();
+        for (const auto& f : kFace) {
+          const std::int64_t fast = grid.neighbor(c, x, y, z, f[0], f[1], f[2]);
+          const std::uint32_t nb =
+              fast >= 0 ? std::uint32_t(fast) : nodes.node(x + f[0], y + f[1], z + f[2]);
+          if (nb < cells ? !reached[nb] : !options.connect_far_space) continue;
+          roots.push_back(uf.find(nb));
+        }
+        reached[c] = 1;
+        std::sort(roots.begin(), roots.end());
+        roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+        if (roots.empty()) {
+          ++diag.maxima;
+          continue;
+        }
+        if (roots.size() == 1) {
+          uf.unite(c, roots[0]);
+          continue;
+        }
+        // Collision. Fronts meeting at d ≥ min_saddle away from any rim pass through a neck (or
+        // a concavity, or a handle's opening) and merge; below that they met through the
+        // sampling itself, and at a rim they met through a hole: neither merges.
+        const bool deep = grid.dist[c] >= options.min_saddle_cells * h;
+        if (deep && !fan.boundary[grid.src[c]]) {
+          ++diag.passages;
+          for (const std::uint32_t r : roots)
+            uf.unite(c, r);
+        } else {
+          if (!deep) ++diag.leaks;
+          uf.unite(c, roots[0]);
+        }
+      }
+      std::vector<std::uint32_t>().swap(order[b]);
+    }
+  }
+  if (options.connect_far_space) {
+    // Count the far plateau's separate parts as fronts too.
+    std::vector<std::uint32_t> far_roots;
+    for (std::size_t b = 0; b < grid.block_count(); ++b)
+      if (grid.slot_of_block[b] < 0) far_roots.push_back(uf.find(std::uint32_t(cells + b)));
+    far_roots.push_back(uf.find(nodes.outside()));
+    std::sort(far_roots.begin(), far_roots.end());
+    diag.maxima += std::size_t(std::unique(far_roots.begin(), far_roots.end()) - far_roots.begin());
+  }
+  // Flatten so that later parallel reads need no path compression.
+  std::vector<std::uint32_t> root(uf.parent.size());
+  for (std::size_t i = 0; i < root.size(); ++i)
+    root[i] = uf.find(std::uint32_t(i));
+  // The outside: the far plateau when it takes part, else every region reaching the grid's
+  // bounding box (its 3-cell margin lies in the band).
+  std::vector<char> is_outer(root.size(), 0);
+  is_outer[root[nodes.outside()]] = 1;
+  if (!options.connect_far_space)
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (!reached[c]) continue;
+      int x, y, z;
+      grid.coords(c, x, y, z);
+      if (x == 0 || y == 0 || z == 0 || x == grid.dims[0] - 1 || y == grid.dims[1] - 1 ||
+          z == grid.dims[2] - 1)
+        is_outer[root[c]] = 1;
+    }
+  constexpr std::uint32_t kNone = ~std::uint32_t(0);
+  auto region_at = [&](const Vec3f& p) -> std::uint32_t {
+    const Vec3f q = (p - grid.origin) / h;
+    const int x = int(std::floor(q.x())), y = int(std::floor(q.y())), z = int(std::floor(q.z()));
+    const std::uint32_t nd = nodes.node(x, y, z);
+    if (nd < cells ? !reached[nd] : !options.connect_far_space) return kNone;
+    return root[nd];
+  };
+  diag.seconds_flood = seconds_since(t0);
+
+  // --- Orientation from the inside/outside labels ---------------------------------------
+  t0 = Clock::now();
+  std::vector<Vec3f> oriented(n, Vec3f::Zero());
+  std::vector<char> decided(n, 0);
+#pragma omp parallel for schedule(static, 4096)
+  for (std::ptrdiff_t ji = 0; ji < std::ptrdiff_t(n); ++ji) {
+    const std::size_t j = std::size_t(ji);
+    const Vec3f& nrm = fan.normals[j];
+    int vote = 0;
+    for (const float t : {1.5f, 2.5f, 3.5f}) {
+      const std::uint32_t plus = region_at(pts[j] + t * h * nrm);
+      const std::uint32_t minus = region_at(pts[j] - t * h * nrm);
+      if (plus == kNone || minus == kNone || plus == minus) continue;
+      if (is_outer[plus] && !is_outer[minus]) ++vote;
+      if (is_outer[minus] && !is_outer[plus]) --vote;
+    }
+    if (vote != 0) {
+      oriented[j] = vote > 0 ? nrm : Vec3f(-nrm);
+      decided[j] = 1;
+    }
+  }
+  {
+    // Points the labels do not decide (open scans, thin parts) take the sign of a decided
+    // neighbour, breadth first from the decided ones in index order.
+    std::vector<Index> queue;
+    for (std::size_t j = 0; j < n; ++j)
+      if (decided[j]) queue.push_back(Index(j));
+    diag.oriented_by_labels = queue.size();
+    for (std::size_t seed = 0;; ++seed) {
+      for (std::size_t head = 0; head < queue.size(); ++head) {
+        const Index u = queue[head];
+        for (const Index v : graph.neighbors(u)) {
+          if (decided[v]) continue;
+          decided[v] = 1;
+          const Vec3f& nv = fan.normals[v];
+          oriented[v] = nv.dot(oriented[u]) >= 0 ? nv : Vec3f(-nv);
+          queue.push_back(v);
+        }
+      }
+      while (seed < n && decided[seed])
+        ++seed;
+      if (seed >= n) break;
+      decided[seed] = 1;
+      oriented[seed] = fan.normals[seed];
+      queue.assign(1, Index(seed));
+    }
+  }
+
+  // --- Membranes: holes and borders ------------------------------------------------------
+  std::vector<Membrane> membranes;
+  {
+    std::vector<std::int32_t> comp(cells, -1);
+    std::vector<std::uint32_t> stack;
+    for (std::size_t c0 = 0; c0 < cells; ++c0) {
+      if (!membrane[c0] || comp[c0] >= 0) continue;
+      const std::int32_t id = std::int32_t(membranes.size());
+      Membrane m;
+      comp[c0] = id;
+      stack.assign(1, std::uint32_t(c0));
+      while (!stack.empty()) {
+        const std::uint32_t c = stack.back();
+        stack.pop_back();
+        m.rim.push_back(grid.src[c]);
+        int x, y, z;
+        grid.coords(c, x, y, z);
+        if (grid.dist[c] > m.saddle) {
+          m.saddle = grid.dist[c];
+          m.saddle_at = grid.center(x, y, z);
+        }
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              if (!(dx | dy | dz)) continue;
+              const std::int64_t nc = grid.cell(x + dx, y + dy, z + dz);
+              if (nc < 0) {
+                m.touches_far = true;
+                continue;
+              }
+              const std::size_t u = std::size_t(nc);
+              if (!std::isfinite(grid.dist[u])) m.touches_far = true;
+              const bool face = (std::abs(dx) + std::abs(dy) + std::abs(dz)) == 1;
+              if (membrane[u]) {
+                if (comp[u] < 0 && (face || options.membrane_26_connected)) {
+                  comp[u] = id;
+                  stack.push_back(std::uint32_t(u));
+                }
+              } else if (reached[u] && face) {
+                m.sides.push_back(root[u]);
+              }
+            }
+      }
+      std::sort(m.rim.begin(), m.rim.end());
+      m.rim.erase(std::unique(m.rim.begin(), m.rim.end()), m.rim.end());
+      std::sort(m.sides.begin(), m.sides.end());
+      m.sides.erase(std::unique(m.sides.begin(), m.sides.end()), m.sides.end());
+      membranes.push_back(std::move(m));
+    }
+  }
+  diag.membranes = membranes.size();
+
+  // Candidates: membranes deep enough to be a gap the fronts could not cross (saddle ≥
+  // min_saddle cells) with enough rim points. Membranes sharing rim points are one gap.
+  const float min_saddle = options.min_saddle_cells * h;
+  std::vector<std::size_t> candidates;
+  for (std::size_t i = 0; i < membranes.size(); ++i) {
+    if (membranes[i].saddle >= min_saddle && membranes[i].rim.size() >= options.min_hole_points)
+      candidates.push_back(i);
+    else if (membranes[i].saddle >= min_saddle)
+      ++diag.rejected_small;
+    else
+      ++diag.rejected_membranes;
+  }
+  UnionFind groups(membranes.size());
+  {
+    std::vector<std::int32_t> owner(n, -1);
+    for (const std::size_t i : candidates)
+      for (const Index p : membranes[i].rim) {
+        if (owner[p] >= 0)
+          groups.unite(std::uint32_t(owner[p]), std::uint32_t(i));
+        else
+          owner[p] = std::int32_t(i);
+      }
+  }
+  // Rim tolerance of §5.4: neighbouring boundary points closer than this belong to one curve.
+  const float r_curve = std::max(2.5f * spacing.median_kth, 1.5f * h);
+  // Boundary points this close to a rim point join it (one spacing: the next point along the rim).
+  const float r_grow = 1.5f * spacing.median_kth;
+  std::vector<char> in_border(n, 0);
+  std::vector<Hole> holes;
+  std::vector<Neighbor> found;
+  for (const std::size_t lead : candidates) {
+    if (groups.find(std::uint32_t(lead)) != lead) continue;
+    std::vector<Index> rim;
+    float saddle = 0;
+    Vec3f saddle_at = Vec3f::Zero();
+    bool far = false;
+    bool two_sides = false;
+    for (const std::size_t i : candidates)
+      if (groups.find(std::uint32_t(i)) == lead) {
+        rim.insert(rim.end(), membranes[i].rim.begin(), membranes[i].rim.end());
+        if (membranes[i].saddle > saddle) {
+          saddle = membranes[i].saddle;
+          saddle_at = membranes[i].saddle_at;
+        }
+        far = far || membranes[i].touches_far;
+        two_sides = two_sides || membranes[i].sides.size() >= 2;
+      }
+    // The rim's boundary points plus the boundary points next to them (the membrane's cells
+    // need not reach every rim point's Voronoi region), then the §5.4 curve separation: only
+    // curves of real size are kept, which drops isolated noise points.
+    std::vector<Index> boundary = rim;
+    for (const Index p : rim) {
+      tree.radius(pts[p], r_grow, found);
+      for (const Neighbor& nb : found)
+        if (fan.boundary[nb.index]) boundary.push_back(nb.index);
+    }
+    std::sort(boundary.begin(), boundary.end());
+    boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
+    auto curves = separate_boundary_curves(pts, boundary, r_curve);
+    std::size_t largest = 0;
+    for (const auto& cv : curves)
+      largest = std::max(largest, cv.size());
+    boundary.clear();
+    for (const auto& cv : curves)
+      if (cv.size() >= std::max<std::size_t>(3, largest / 10))
+        boundary.insert(boundary.end(), cv.begin(), cv.end());
+    std::sort(boundary.begin(), boundary.end());
+    if (boundary.size() < options.min_hole_points) {
+      ++diag.rejected_small;
+      continue;
+    }
+    if (far) {
+      ++diag.border_membranes;
+      for (const Index p : boundary)
+        in_border[p] = 1;
+      if (!options.include_border) continue;
+    }
+    const PlaneFit fit = fit_plane(pts, boundary);
+    const float coverage = angular_coverage(pts, boundary, fit);
+    if (!far && options.require_two_sides && !two_sides) {
+      ++diag.rejected_one_sided;
+      continue;
+    }
+    if (!far && coverage < options.min_rim_coverage) {
+      ++diag.rejected_coverage;
+      continue;
+    }
+    Hole hole;
+    hole.center = fit.center;
+    hole.normal = fit.normal;
+    double radius = 0, parallel = 0;
+    Vec3f mean_normal = Vec3f::Zero();
+    for (const Index p : boundary) {
+      radius += (pts[p] - fit.center).norm();
+      parallel += std::abs(fan.normals[p].dot(fit.normal));
+      mean_normal += oriented[p];
+    }
+    hole.radius = float(radius / double(boundary.size()));
+    const float mean_radius = hole.radius;
+    if (mean_radius > options.max_hole_radius) {
+      ++diag.rejected_membranes;
+      continue;
+    }
+    // A rim encloses empty space: the gap's centre is far from every sample. A chain of
+    // boundary points along a crease or an anisotropic sampling has samples at its centroid.
+    const float empty = std::sqrt(tree.nearest(fit.center).sq_distance) / mean_radius;
+    if (!far && empty < options.min_empty_ratio) {
+      ++diag.rejected_empty;
+      continue;
+    }
+    if (mean_normal.dot(hole.normal) < 0) hole.normal = -hole.normal;
+    const LoopOrder loop = order_boundary_loop(pts, boundary);
+    hole.closed = loop.closed;
+    // Area enclosed by the inner rim: the polygon through the point nearest the centre in each
+    // of 36 angular sectors (the loop itself zig-zags between the rim's rows).
+    {
+      constexpr int sectors = 36;
+      std::vector<int> inner(sectors, -1);
+      std::vector<float> inner_d(sectors, 0.0f);
+      for (std::size_t j = 0; j < boundary.size(); ++j) {
+        const Vec3f d = pts[boundary[j]] - fit.center;
+        const float a = std::atan2(d.dot(fit.v), d.dot(fit.u));
+        const int sct = std::clamp(
+            int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors), 0,
+            sectors - 1);
+        const float dn = d.norm();
+        if (inner[std::size_t(sct)] < 0 || dn < inner_d[std::size_t(sct)]) {
+          inner[std::size_t(sct)] = int(j);
+          inner_d[std::size_t(sct)] = dn;
+        }
+      }
+      std::vector<Vec3f> poly;
+      for (const int j : inner)
+        if (j >= 0) poly.push_back(pts[boundary[std::size_t(j)]] - fit.center);
+      Vec3f area = Vec3f::Zero();
+      for (std::size_t j = 0; j < poly.size(); ++j)
+        area += 0.5f * poly[j].cross(poly[(j + 1) % poly.size()]);
+      hole.area = area.norm();
+    }
+    hole.saddle_distance = saddle;
+    hole.confidence =
+        coverage * float(parallel / double(boundary.size())) * (two_sides ? 1.0f : 0.75f);
+    hole.boundary = boundary;  // working indices; mapped to the input's at the end
+    hole.loop_order = loop.order;
+    // The saddle, where the fronts stopped furthest from the samples, is the paper's centre of
+    // the hole; it is kept when it lies within the rim (always, for a disc-like hole).
+    if ((saddle_at - fit.center).norm() < 0.5f * mean_radius) hole.center = saddle_at;
+    // The radius is the gap's inner radius: the 10th percentile of the boundary's distances to
+    // the centre (the open-fan test also keeps a second row of points behind the rim).
+    {
+      std::vector<float> dists;
+      for (const Index p : boundary)
+        dists.push_back((pts[p] - hole.center).norm());
+      std::nth_element(dists.begin(), dists.begin() + long(dists.size() / 10), dists.end());
+      hole.radius = dists[dists.size() / 10];
+    }
+    holes.push_back(std::move(hole));
+  }
+  // The border's membranes need not reach every point of it: complete it with the whole §5.4
+  // curves (EMST cut at r_curve) of the boundary points it touches, less the holes' points.
+  if (std::find(in_border.begin(), in_border.end(), 1) != in_border.end()) {
+    std::vector<char> in_hole(n, 0);
+    for (const Hole& hole : holes)
+      for (const Index p : hole.boundary)
+        in_hole[p] = 1;
+    for (const auto& curve : separate_boundary_curves(pts, fan.boundary_points, r_curve)) {
+      bool touches = false;
+      for (const Index p : curve)
+        touches = touches || in_border[p];
+      if (touches)
+        for (const Index p : curve)
+          if (!in_hole[p]) in_border[p] = 1;
+    }
+  }
+  std::stable_sort(holes.begin(), holes.end(),
+                   [](const Hole& a, const Hole& b) { return a.radius > b.radius; });
+  for (std::size_t i = 0; i < holes.size(); ++i) {
+    holes[i].id = int(i);
+    for (Index& p : holes[i].boundary)
+      p = kept[p];
+    for (Index& p : holes[i].loop_order)
+      p = kept[p];
+  }
+  result.holes = std::move(holes);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (in_border[j]) result.border.push_back(kept[j]);
+    result.oriented_normals[kept[j]] = oriented[j];
+    result.boundary_flags[kept[j]] = fan.boundary[j];
+  }
+  diag.seconds_holes = seconds_since(t0);
+  diag.seconds_total = seconds_since(t_start);
+  return result;
+}
+
+}  // namespace scanmend

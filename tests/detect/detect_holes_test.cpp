@@ -1,0 +1,174 @@
+// Hole detection on synthetic surfaces with known holes (sphere, torus, bumpy height field),
+// with noise, on open patches, and on real scans when the data is present.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "scanmend/detect/detect_holes.h"
+#include "scanmend/io/ply.h"
+#include "support/data_path.h"
+#include "support/fixtures.h"
+
+namespace scanmend {
+namespace {
+
+using test::add_gaussian_noise;
+using test::punch_ball_hole;
+
+// Index of the detected hole whose centre is within half of `radius` of `center`, or -1.
+int match(const HoleDetectionResult& r, const Vec3f& center, float radius) {
+  for (const Hole& h : r.holes)
+    if ((h.center - center).norm() <= 0.5f * radius) return h.id;
+  return -1;
+}
+
+// The fraction of a hole's boundary points lying within `tol` of the punched ball's rim.
+double on_rim(const PointCloud& c, const Hole& h, const Vec3f& center, float radius, float tol) {
+  std::size_t ok = 0;
+  for (const Index i : h.boundary)
+    ok += (c.positions[i] - center).norm() <= radius + tol;
+  return h.boundary.empty() ? 0.0 : double(ok) / double(h.boundary.size());
+}
+
+TEST(DetectHoles, CompleteSphereHasNoHoles) {
+  const PointCloud sphere = test::sample_sphere(6000);
+  const auto r = detect_holes(sphere);
+  EXPECT_TRUE(r.holes.empty());
+  EXPECT_TRUE(r.border.empty());
+  EXPECT_GT(r.cell_size, 0.0f);
+  EXPECT_GT(r.diagnostics.maxima, 0u);
+}
+
+TEST(DetectHoles, SphereNormalsAreOrientedOutward) {
+  const PointCloud sphere = test::sample_sphere(6000);
+  const auto r = detect_holes(sphere);
+  ASSERT_EQ(r.oriented_normals.size(), sphere.size());
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < sphere.size(); ++i)
+    out += r.oriented_normals[i].dot(sphere.positions[i]) > 0;
+  EXPECT_EQ(out, sphere.size());
+  EXPECT_GT(r.diagnostics.oriented_by_labels, sphere.size() * 9 / 10);
+}
+
+TEST(DetectHoles, CompleteTorusHasNoHoles) {
+  // The torus's handle is genus, not a hole: the fronts pass through it without a rim.
+  const PointCloud torus = test::sample_torus(160, 60, 1.0f, 0.35f);
+  const auto r = detect_holes(torus);
+  EXPECT_TRUE(r.holes.empty());
+  EXPECT_TRUE(r.border.empty());
+}
+
+void expect_sphere_holes(float noise_in_spacings) {
+  PointCloud sphere = test::sample_sphere(8000);
+  const Vec3f c1 = Vec3f(1, 1, 1).normalized(), c2 = Vec3f(-1, 0.2f, -0.5f).normalized();
+  punch_ball_hole(sphere, c1, 0.25f);
+  punch_ball_hole(sphere, c2, 0.2f);
+  const float s = std::sqrt(4.0f * 3.14159f / 8000.0f);  // Fibonacci spacing
+  if (noise_in_spacings > 0) add_gaussian_noise(sphere, noise_in_spacings * s, 7u);
+  const auto r = detect_holes(sphere);
+  ASSERT_EQ(r.holes.size(), 2u);
+  const int h1 = match(r, c1, 0.25f), h2 = match(r, c2, 0.2f);
+  ASSERT_GE(h1, 0);
+  ASSERT_GE(h2, 0);
+  EXPECT_NE(h1, h2);
+  EXPECT_NEAR(r.holes[std::size_t(h1)].radius, 0.25f, 0.06f);
+  EXPECT_NEAR(r.holes[std::size_t(h2)].radius, 0.2f, 0.05f);
+  EXPECT_GT(std::abs(r.holes[std::size_t(h1)].normal.dot(c1)), 0.9f);
+  EXPECT_GT(r.holes[std::size_t(h1)].normal.dot(c1), 0.0f);  // outward
+  EXPECT_GE(on_rim(sphere, r.holes[std::size_t(h1)], c1, 0.25f, 2.5f * s), 0.9);
+  EXPECT_GE(on_rim(sphere, r.holes[std::size_t(h2)], c2, 0.2f, 2.5f * s), 0.9);
+  EXPECT_NEAR(r.holes[std::size_t(h1)].area, 3.14159f * 0.25f * 0.25f,
+              0.5f * 3.14159f * 0.25f * 0.25f);
+  for (const Hole& h : r.holes) {
+    EXPECT_GT(h.confidence, 0.3f);
+    EXPECT_EQ(h.loop_order.size(), h.boundary.size());
+  }
+  EXPECT_TRUE(r.border.empty());
+}
+
+TEST(DetectHoles, SphereWithTwoPunchedHoles) {
+  expect_sphere_holes(0.0f);
+}
+
+TEST(DetectHoles, NoisySphereWithTwoPunchedHoles) {
+  expect_sphere_holes(0.4f);
+}
+
+TEST(DetectHoles, TorusWithAPunchedHole) {
+  PointCloud torus = test::sample_torus(200, 70, 1.0f, 0.4f);
+  const Vec3f c(1.4f, 0.0f, 0.0f);  // on the outer equator
+  punch_ball_hole(torus, c, 0.2f);
+  const auto r = detect_holes(torus);
+  ASSERT_EQ(r.holes.size(), 1u);
+  EXPECT_EQ(match(r, c, 0.2f), 0);
+}
+
+// A bumpy open patch: its border is `border`, never a hole; a punched hole inside is a hole.
+PointCloud bumpy_plane(float spacing) {
+  return test::sample_height_field(80, 80, spacing, [](float x, float y) {
+    return 0.05f * std::sin(4.0f * x) * std::cos(3.0f * y);
+  });
+}
+
+TEST(DetectHoles, OpenPatchBorderIsNotAHole) {
+  const PointCloud plane = bumpy_plane(0.02f);
+  const auto r = detect_holes(plane);
+  EXPECT_TRUE(r.holes.empty());
+  EXPECT_GT(r.border.size(), 200u);  // 4 × 80 edge points
+}
+
+TEST(DetectHoles, HoleInABumpyPlane) {
+  for (const float noise : {0.0f, 0.3f}) {
+    PointCloud plane = bumpy_plane(0.02f);
+    const Vec3f c(0.8f, 0.8f, 0.05f * std::sin(3.2f) * std::cos(2.4f));
+    punch_ball_hole(plane, c, 0.2f);
+    if (noise > 0) add_gaussian_noise(plane, noise * 0.02f, 3u);
+    auto r = detect_holes(plane);
+    ASSERT_EQ(r.holes.size(), 1u) << "noise " << noise;
+    EXPECT_EQ(match(r, c, 0.2f), 0);
+    EXPECT_GE(on_rim(plane, r.holes[0], c, 0.2f, 0.05f), 0.9);
+    EXPECT_GT(r.border.size(), 200u);
+    DetectOptions with_border;
+    with_border.include_border = true;
+    r = detect_holes(plane, with_border);
+    EXPECT_GE(r.holes.size(), 2u);
+  }
+}
+
+TEST(DetectHoles, SameResultWhateverTheThreadCount) {
+  PointCloud sphere = test::sample_sphere(6000);
+  punch_ball_hole(sphere, Vec3f(0, 0, 1), 0.3f);
+  add_gaussian_noise(sphere, 0.01f, 5u);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto a = detect_holes(sphere);
+  omp_set_num_threads(std::max(2, threads));
+  const auto b = detect_holes(sphere);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(a.holes.size(), b.holes.size());
+  for (std::size_t i = 0; i < a.holes.size(); ++i) {
+    EXPECT_EQ(a.holes[i].boundary, b.holes[i].boundary);
+    EXPECT_EQ(a.holes[i].loop_order, b.holes[i].loop_order);
+    EXPECT_EQ(a.holes[i].center, b.holes[i].center);
+  }
+  EXPECT_EQ(a.oriented_normals, b.oriented_normals);
+  EXPECT_EQ(a.border, b.border);
+}
+
+TEST(DetectHoles, IndicesReferToTheInputEvenWithOutliers) {
+  PointCloud sphere = test::sample_sphere(6000);
+  punch_ball_hole(sphere, Vec3f(0, 0, 1), 0.3f);
+  const auto outliers = test::add_uniform_outliers(sphere, 30, 0.5f, 11u);
+  const auto r = detect_holes(sphere);
+  ASSERT_EQ(r.holes.size(), 1u);
+  for (const Index i : r.holes[0].boundary) {
+    ASSERT_LT(i, sphere.size());
+    EXPECT_NEAR(sphere.positions[i].norm(), 1.0f, 0.05f);  // on the sphere, not an outlier
+  }
+  EXPECT_GE(r.diagnostics.outliers, 1u);
+}
+
+}  // namespace
+}  // namespace scanmend

@@ -1,0 +1,3 @@
+scanmend_add_test(detect_test
+  SOURCES detect/open_fan_test.cpp detect/detect_holes_test.cpp
+  DEPENDS scanmend_detect scanmend_io OpenMP::OpenMP_CXX)
