@@ -1,0 +1,1 @@
+scanmend_add_benchmark(fill_bench SOURCES fill/laplace_bench.cpp DEPENDS scanmend_fill)
