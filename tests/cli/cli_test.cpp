@@ -1,0 +1,188 @@
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <nlohmann/json.hpp>
+
+#include "scanmend/io/ply.h"
+#include "support/data_path.h"
+
+namespace scanmend {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs the CLI with `args` (shell words), capturing stdout and stderr.
+CliRun run_cli(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string("'") + SCANMEND_CLI + "' " + args + " > '" + out.string() +
+                          "' 2> '" + err.string() + "' < /dev/null";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string sample() {
+  return std::string("'") + SCANMEND_SAMPLE + "'";
+}
+
+std::size_t lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s)
+    n += c == '\n';
+  return n;
+}
+
+TEST(Cli, VersionAndHelp) {
+  const auto dir = test::temp_dir("cli");
+  const CliRun v = run_cli("--version", dir);
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("scanmend "), std::string::npos);
+  for (const char* cmd : {"info", "convert", "normals", "detect", "render"}) {
+    const CliRun h = run_cli(std::string(cmd) + " --help", dir);
+    EXPECT_EQ(h.code, 0) << cmd;
+    EXPECT_NE(h.out.find("Usage"), std::string::npos) << cmd;
+  }
+}
+
+TEST(Cli, UsageErrorsExitWithOne) {
+  const auto dir = test::temp_dir("cli");
+  EXPECT_EQ(run_cli("", dir).code, 1);
+  EXPECT_EQ(run_cli("info", dir).code, 1);
+  EXPECT_EQ(run_cli("frobnicate x.ply", dir).code, 1);
+  EXPECT_EQ(run_cli("info " + sample() + " --threads -3", dir).code, 1);
+  EXPECT_EQ(
+      run_cli("render " + sample() + " -o " + (dir / "x.png").string() + " --size 12xq", dir).code,
+      1);
+}
+
+TEST(Cli, BadInputExitsWithTwoAndOneLine) {
+  const auto dir = test::temp_dir("cli");
+  const CliRun missing = run_cli("info '" + (dir / "none.ply").string() + "'", dir);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(lines(missing.err), 1u) << missing.err;
+  EXPECT_NE(missing.err.find("none.ply"), std::string::npos);
+
+  const fs::path bad = dir / "truncated.ply";
+  std::ofstream(bad) << "ply\nformat binary_little_endian 1.0\nelement vertex 1000\n"
+                        "property float x\nproperty float y\nproperty float z\nend_header\nabc";
+  const fs::path out = dir / "out.ply";
+  const CliRun r = run_cli("convert '" + bad.string() + "' -o '" + out.string() + "'", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "no partial output on bad input";
+}
+
+TEST(Cli, RefusesToOverwriteTheInput) {
+  const auto dir = test::temp_dir("cli");
+  const fs::path copy = dir / "in.ply";
+  fs::copy_file(SCANMEND_SAMPLE, copy);
+  const auto before = fs::file_size(copy);
+  const CliRun r = run_cli("normals '" + copy.string() + "' -o '" + copy.string() + "'", dir);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(fs::file_size(copy), before);
+  EXPECT_EQ(read_ply(copy).cloud.size(), read_ply(SCANMEND_SAMPLE).cloud.size());
+}
+
+TEST(Cli, InfoReportsTheSample) {
+  const auto dir = test::temp_dir("cli");
+  const CliRun r = run_cli("info --json " + sample(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"].get<int>(), 4299);
+  EXPECT_TRUE(j["colors"].get<bool>());
+  EXPECT_TRUE(j["normals"].get<bool>());
+  EXPECT_GT(j["spacing"]["mean_nn"].get<double>(), 0.3);
+  EXPECT_LT(j["spacing"]["mean_nn"].get<double>(), 1.0);
+}
+
+TEST(Cli, NormalsConvertAndStatsWriteOutputsQuietly) {
+  const auto dir = test::temp_dir("cli");
+  const fs::path out = dir / "n.ply", stats = dir / "stats.json", ascii = dir / "a.ply";
+  const CliRun r = run_cli("normals " + sample() + " -o '" + out.string() + "' --quiet --stats '" +
+                            stats.string() + "' --threads 1",
+                        dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "--quiet and no TTY: nothing on stderr, got: " << r.err;
+  const PointCloud n = read_ply(out).cloud;
+  ASSERT_EQ(n.size(), 4299u);
+  ASSERT_TRUE(n.has_normals());
+  ASSERT_TRUE(n.has_colors());
+  const auto j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_GT(j["peak_rss_mb"].get<double>(), 0);
+  std::vector<std::string> names;
+  for (const auto& s : j["stages"])
+    names.push_back(s["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"read", "knn", "normals", "orient", "write"}));
+
+  ASSERT_EQ(run_cli("convert '" + out.string() + "' -o '" + ascii.string() + "' --ascii", dir).code,
+            0);
+  std::ifstream in(ascii);
+  std::string first, second;
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_EQ(second, "format ascii 1.0");
+  EXPECT_EQ(read_ply(ascii).cloud.positions, n.positions);
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos)
+        << "temporary file left: " << entry.path();
+}
+
+TEST(Cli, NormalsAreTheSameWhateverTheThreadCount) {
+  const auto dir = test::temp_dir("cli");
+  const fs::path a = dir / "a.ply", b = dir / "b.ply";
+  ASSERT_EQ(run_cli("normals " + sample() + " -o '" + a.string() + "' --threads 1", dir).code, 0);
+  ASSERT_EQ(run_cli("normals " + sample() + " -o '" + b.string() + "' --threads 2", dir).code, 0);
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  const std::string da((std::istreambuf_iterator<char>(fa)), {}),
+      db((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(da, db);
+}
+
+TEST(Cli, DetectWritesHolesJsonAndRenderAPicture) {
+  const auto dir = test::temp_dir("cli");
+  const fs::path holes = dir / "holes.json", marked = dir / "marked.ply", png = dir / "x.png";
+  const CliRun d = run_cli(
+      "detect " + sample() + " -o '" + holes.string() + "' --marked '" + marked.string() + "' -q",
+      dir);
+  ASSERT_EQ(d.code, 0) << d.err;
+  const auto j = nlohmann::json::parse(std::ifstream(holes));
+  EXPECT_EQ(j["points"].get<int>(), 4299);
+  ASSERT_TRUE(j["holes"].is_array());
+  for (const auto& h : j["holes"]) {
+    EXPECT_EQ(h["center"].size(), 3u);
+    EXPECT_GT(h["radius"].get<double>(), 0);
+    for (const auto& i : h["boundary"])
+      EXPECT_LT(i.get<int>(), 4299);
+  }
+  EXPECT_EQ(read_ply(marked).cloud.size(), 4299u);
+  const CliRun r = run_cli("render " + sample() + " -o '" + png.string() +
+                            "' --size 160x120 --holes '" + holes.string() + "' -q",
+                        dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(png, std::ios::binary);
+  std::array<char, 8> magic{};
+  in.read(magic.data(), 8);
+  EXPECT_EQ(std::string(magic.data() + 1, 3), "PNG");
+}
+
+}  // namespace
+}  // namespace scanmend
