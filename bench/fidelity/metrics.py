@@ -1,0 +1,261 @@
+"""The benchmark's metrics (see docs/benchmark.md). s = the input's mean NN spacing."""
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+# ---------------------------------------------------------------- colour
+def srgb_to_lab(rgb):
+    """sRGB in [0,1] -> linear -> XYZ (D65) -> CIELAB."""
+    c = np.asarray(rgb, np.float64)
+    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    m = np.array([[0.4124564, 0.3575761, 0.1804375],
+                  [0.2126729, 0.7151522, 0.0721750],
+                  [0.0193339, 0.1191920, 0.9503041]])
+    xyz = lin @ m.T / np.array([0.95047, 1.0, 1.08883])
+    e = 216 / 24389
+    f = np.where(xyz > e, np.cbrt(xyz), (24389 / 27 * xyz + 16) / 116)
+    return np.stack([116 * f[:, 1] - 16, 500 * (f[:, 0] - f[:, 1]), 200 * (f[:, 1] - f[:, 2])], 1)
+
+
+def delta_e76(rgb_a, rgb_b):
+    return np.linalg.norm(srgb_to_lab(rgb_a) - srgb_to_lab(rgb_b), axis=1)
+
+
+# ---------------------------------------------------------------- detection
+def match_holes(true_holes, det_holes, minor=()):
+    """One-to-one matching: a detected centre within half a true hole's radius of its centre,
+    closest pairs first. Detections on a minor (unscored) real hole are ignored."""
+    pairs = []
+    for i, t in enumerate(true_holes):
+        for j, d in enumerate(det_holes):
+            dist = np.linalg.norm(np.asarray(t["center"]) - np.asarray(d["center"]))
+            if dist < 0.5 * t["radius"]:
+                pairs.append((dist, i, j))
+    pairs.sort()
+    ti, dj, matches = set(), set(), []
+    for dist, i, j in pairs:
+        if i not in ti and j not in dj:
+            ti.add(i), dj.add(j)
+            matches.append((i, j, dist))
+    ignored = set()
+    for j, d in enumerate(det_holes):
+        if j in dj:
+            continue
+        for m in minor:
+            if np.linalg.norm(np.asarray(m["center"]) - np.asarray(d["center"])) < max(
+                    m["radius"], 0.0) + 0.5 * max(d["radius"], 0.0):
+                ignored.add(j)
+                break
+    return matches, ignored
+
+
+def detection_metrics(truth, det, xyz):
+    """truth: truth.json dict; det: holes.json dict; xyz: input points."""
+    s = truth["spacing"]
+    th, dh = truth["holes"], det.get("holes", [])
+    matches, ignored = match_holes(th, dh, truth.get("minor_holes", []))
+    scored = len(dh) - len(ignored)
+    out = {"true_holes": len(th), "detected": len(dh), "matched": len(matches),
+           "ignored_minor": len(ignored), "false_positives": scored - len(matches),
+           "recall": len(matches) / len(th) if th else None,
+           "precision": (len(matches) / scored if scored else (1.0 if not th else None))}
+    rim = np.array(sorted({i for h in th + truth.get("minor_holes", []) for i in h["rim"]}), int)
+    dpts = np.array(sorted({i for j, h in enumerate(dh) if j not in ignored
+                            for i in h.get("boundary", [])}), int)
+    if len(dpts) and len(rim):
+        out["boundary_precision"] = float(
+            np.mean(cKDTree(xyz[rim]).query(xyz[dpts])[0] <= 2 * s))
+    elif len(dpts):
+        out["boundary_precision"] = 0.0
+    else:
+        out["boundary_precision"] = None if not len(rim) else None
+    strue = np.array(sorted({i for h in th for i in h["rim"]}), int)
+    if len(strue):
+        out["boundary_recall"] = (float(np.mean(cKDTree(xyz[dpts]).query(xyz[strue])[0] <= 2 * s))
+                                  if len(dpts) else 0.0)
+    else:
+        out["boundary_recall"] = None
+    tb = np.asarray(truth.get("border_rim", []), int)
+    db = np.asarray(det.get("border", []), int)
+    if len(tb):
+        out["border_recall"] = (float(np.mean(cKDTree(xyz[db]).query(xyz[tb])[0] <= 2 * s))
+                                if len(db) else 0.0)
+    out["per_hole"] = [{"true_id": th[i]["id"], "det_id": dh[j].get("id", j),
+                        "centre_error_over_r": float(dist / th[i]["radius"])}
+                       for i, j, dist in matches]
+    return out
+
+
+# ---------------------------------------------------------------- fill
+def surface_variation(points, queries, k=16):
+    """lambda0 / (lambda0+lambda1+lambda2) of the k nearest points of `points` to each query."""
+    if len(queries) == 0:
+        return np.zeros(0)
+    _, idx = cKDTree(points).query(queries, k=min(k, len(points)))
+    nb = points[idx]
+    nb = nb - nb.mean(1, keepdims=True)
+    cov = np.einsum("nki,nkj->nij", nb, nb)
+    ev = np.linalg.eigvalsh(cov)
+    return ev[:, 0] / np.maximum(ev.sum(1), 1e-300)
+
+
+def _plane_step(query, ref_pts, ref_kd, k=8, skip_self=False):
+    """|distance| of each query to the PCA plane of its k nearest reference points."""
+    kk = k + 1 if skip_self else k
+    _, idx = ref_kd.query(query, k=kk)
+    if skip_self:
+        idx = idx[:, 1:]
+    nb = ref_pts[idx]
+    c = nb.mean(1)
+    d = nb - c[:, None]
+    _, vec = np.linalg.eigh(np.einsum("nki,nkj->nij", d, d))
+    nrm = vec[:, :, 0]
+    return np.abs(np.sum((query - c) * nrm, 1))
+
+
+def _colour_step(query_rgb, query_xyz, ref_rgb, ref_kd, k=4, skip_self=False):
+    kk = k + 1 if skip_self else k
+    _, idx = ref_kd.query(query_xyz, k=kk)
+    if skip_self:
+        idx = idx[:, 1:]
+    return delta_e76(query_rgb, ref_rgb[idx].mean(1))
+
+
+class FillContext:
+    """Everything about one case the fill metrics need, built once per case."""
+
+    def __init__(self, truth, npz, in_xyz, in_rgb):
+        self.truth, self.s = truth, truth["spacing"]
+        self.in_xyz, self.in_rgb = in_xyz, in_rgb
+        self.in_kd = cKDTree(in_xyz)
+        self.in_nn_median = float(np.median(self.in_kd.query(in_xyz, k=2)[0][:, 1]))
+        self.rem_xyz, self.rem_hole = npz["removed_xyz"], npz["removed_hole"]
+        self.rem_noisy = npz["removed_xyz_noisy"]
+        self.rem_rgb = npz["removed_rgb"] if len(npz["removed_rgb"]) else None
+        self.full_xyz = npz["full_xyz"]
+        # Point-to-triangle distance in numpy: Open3D 0.16's RaycastingScene.compute_distance
+        # (Debian build) aborts on an Eigen assertion on the dragon's mesh; on the bunny both
+        # agree to 4e-8.
+        self.mesh_xyz, self.mesh_faces = npz["mesh_xyz"], npz["mesh_faces"]
+        self.tri_tree = cKDTree(self.mesh_xyz[self.mesh_faces].mean(1))
+        # Reference levels among input points at the true rims (seam) and of the removed truth
+        # (detail), per hole.
+        self.ref = {}
+        for h in truth["holes"]:
+            rim = np.asarray(h["rim"], int)
+            sel = self.rem_hole == h["id"]
+            r = {"detail": float(surface_variation(self.full_xyz, self.rem_noisy[sel]).mean())}
+            if len(rim) >= 3:
+                r["seam_pos"] = float(_plane_step(in_xyz[rim], in_xyz, self.in_kd,
+                                                  skip_self=True).mean() / self.s)
+                if in_rgb is not None:
+                    r["seam_col"] = float(_colour_step(in_rgb[rim], in_xyz[rim], in_rgb,
+                                                       self.in_kd, skip_self=True).mean())
+            self.ref[h["id"]] = r
+        self.detail_all = float(surface_variation(self.full_xyz, self.rem_noisy).mean()) \
+            if len(self.rem_noisy) else None
+
+    def distance_to_truth(self, pts):
+        if len(pts) == 0:
+            return np.zeros(0)
+        return mesh_distance(self.mesh_xyz, self.mesh_faces, pts, tree=self.tri_tree)
+
+
+def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
+    """Per-hole and pooled fill metrics of one method's new points (positions, colours or None,
+    hole ids). geometry=False for the colour baselines (oracle positions)."""
+    s = ctx.s
+    out_xyz = np.concatenate([ctx.in_xyz, new_xyz]) if len(new_xyz) else ctx.in_xyz
+    out_kd = cKDTree(out_xyz)
+    rows = []
+    for h in ctx.truth["holes"] + [None]:
+        if h is None:
+            sel_new = np.ones(len(new_xyz), bool)
+            sel_rem = np.ones(len(ctx.rem_xyz), bool)
+            hid, ref = "all", None
+        else:
+            hid = h["id"]
+            sel_new, sel_rem = new_hole == hid, ctx.rem_hole == hid
+            ref = ctx.ref[hid]
+        q, rem = new_xyz[sel_new], ctx.rem_xyz[sel_rem]
+        r = {"hole": hid, "new_points": int(len(q)), "removed_points": int(len(rem))}
+        if geometry:
+            r["coverage_miss"] = float(np.mean(out_kd.query(rem)[0] > 1.5 * s)) if len(rem) else None
+        if len(q) == 0:
+            rows.append(r)
+            continue
+        if geometry:
+            d = ctx.distance_to_truth(q) / s
+            r["dist_mean"], r["dist_p95"] = float(d.mean()), float(np.percentile(d, 95))
+            nn = out_kd.query(q, k=2)[0][:, 1]
+            r["density"] = float(np.median(nn) / ctx.in_nn_median)
+            dv = surface_variation(out_xyz, q)
+            if ref is not None:
+                r["detail"] = float(dv.mean() / max(ref["detail"], 1e-300))
+            else:
+                r["detail"] = float(dv.mean() / max(ctx.detail_all, 1e-300))
+            near_rim = ctx.in_kd.query(q)[0] <= 2 * s
+            if near_rim.any():
+                step = _plane_step(q[near_rim], ctx.in_xyz, ctx.in_kd).mean() / s
+                r["seam_pos"] = float(step)
+                refv = (ref["seam_pos"] if ref is not None else
+                        np.mean([ctx.ref[k].get("seam_pos", np.nan) for k in ctx.ref]))
+                r["seam_pos_ref"] = float(refv)
+        if new_rgb is not None and ctx.rem_rgb is not None and len(rem):
+            _, j = cKDTree(rem).query(q)
+            r["color_de"] = float(delta_e76(new_rgb[sel_new], ctx.rem_rgb[sel_rem][j]).mean())
+            near_rim = ctx.in_kd.query(q)[0] <= 2 * s
+            if near_rim.any() and ctx.in_rgb is not None:
+                r["seam_col"] = float(_colour_step(new_rgb[sel_new][near_rim], q[near_rim],
+                                                   ctx.in_rgb, ctx.in_kd).mean())
+                refv = (ref.get("seam_col") if ref is not None else
+                        np.mean([ctx.ref[k].get("seam_col", np.nan) for k in ctx.ref]))
+                r["seam_col_ref"] = None if refv is None else float(refv)
+        rows.append(r)
+    return rows
+
+
+def point_triangle_distance(p, a, b, c):
+    """Exact distance of points p (N,3) to triangles (a, b, c) (N,3 each), Ericson's
+    closest-point-on-triangle regions, vectorized."""
+    ab, ac, ap = b - a, c - a, p - a
+    d1, d2 = np.sum(ab * ap, 1), np.sum(ac * ap, 1)
+    bp = p - b
+    d3, d4 = np.sum(ab * bp, 1), np.sum(ac * bp, 1)
+    cp = p - c
+    d5, d6 = np.sum(ab * cp, 1), np.sum(ac * cp, 1)
+    va = d3 * d6 - d5 * d4
+    vb = d5 * d2 - d1 * d6
+    vc = d1 * d4 - d3 * d2
+    den = va + vb + vc
+    den = np.where(np.abs(den) < 1e-300, 1e-300, den)
+    v, w = vb / den, vc / den
+    q = a + ab * v[:, None] + ac * w[:, None]  # interior
+    e_ab = (vc <= 0) & (d1 >= 0) & (d3 <= 0)
+    t = d1 / np.where(d1 - d3 == 0, 1e-300, d1 - d3)
+    q = np.where(e_ab[:, None], a + ab * t[:, None], q)
+    e_ac = (vb <= 0) & (d2 >= 0) & (d6 <= 0)
+    t = d2 / np.where(d2 - d6 == 0, 1e-300, d2 - d6)
+    q = np.where(e_ac[:, None], a + ac * t[:, None], q)
+    e_bc = (va <= 0) & ((d4 - d3) >= 0) & ((d5 - d6) >= 0)
+    t = (d4 - d3) / np.where((d4 - d3) + (d5 - d6) == 0, 1e-300, (d4 - d3) + (d5 - d6))
+    q = np.where(e_bc[:, None], b + (c - b) * t[:, None], q)
+    q = np.where(((d1 <= 0) & (d2 <= 0))[:, None], a, q)
+    q = np.where(((d3 >= 0) & (d4 <= d3))[:, None], b, q)
+    q = np.where(((d6 >= 0) & (d5 <= d6))[:, None], c, q)
+    return np.linalg.norm(p - q, axis=1)
+
+
+def mesh_distance(xyz, faces, pts, k=16, tree=None):
+    """Distance of pts to a triangle mesh: exact point-triangle distance to the k triangles
+    with the nearest centroids (exact for meshes of small, regular triangles)."""
+    cen = xyz[faces].mean(1)
+    tree = tree or cKDTree(cen)
+    _, idx = tree.query(pts, k=min(k, len(faces)))
+    best = np.full(len(pts), np.inf)
+    for j in range(idx.shape[1]):
+        f = faces[idx[:, j]]
+        best = np.minimum(best, point_triangle_distance(pts, xyz[f[:, 0]], xyz[f[:, 1]],
+                                                        xyz[f[:, 2]]))
+    return best

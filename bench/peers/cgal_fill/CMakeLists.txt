@@ -1,0 +1,15 @@
+# CGAL hole-filling peer of the fidelity benchmark: a separate project, not part of scanmend's
+# build. Always Release with -DNDEBUG: CGAL's debug checks make the fill ~1000x slower.
+cmake_minimum_required(VERSION 3.20)
+project(scanmend_cgal_fill_peer CXX)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(CGAL_Eigen3_support)
+add_executable(cgal_fill cgal_fill.cpp)
+target_compile_features(cgal_fill PRIVATE cxx_std_17)
+target_compile_definitions(cgal_fill PRIVATE NDEBUG CGAL_NDEBUG)
+target_compile_options(cgal_fill PRIVATE -O2)
+target_link_libraries(cgal_fill PRIVATE CGAL::CGAL CGAL::Eigen3_support)
