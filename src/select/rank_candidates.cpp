@@ -1,0 +1,495 @@
+#include "scanmend/select/rank_candidates.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+
+#include <Eigen/Geometry>
+
+#include "scanmend/core/error.h"
+#include "scanmend/select/region_grow.h"
+#include "scanmend/spatial/spacing.h"
+
+namespace scanmend {
+namespace {
+
+constexpr int kRotations = 24;
+constexpr double kStep = 2 * std::numbers::pi / kRotations;
+
+int sector_of(float x, float y) {
+  double phi = std::atan2(double(y), double(x));
+  if (phi < 0) phi += 2 * std::numbers::pi;
+  return std::min(kRotations - 1, int(phi / kStep));
+}
+
+// The hole region in its frame as a star-shaped polar profile: per 15° sector, the smallest
+// in-plane distance of a rim point (a detector's rim may be a band several points deep; its
+// innermost points mark the edge of the void). Sectors without rim points are interpolated around
+// the circle.
+std::array<float, kRotations> hole_profile(std::span<const Vec3f> positions, const HoleRegion& hole,
+                                           const LocalFrame& frame) {
+  std::array<float, kRotations> rho;
+  rho.fill(-1.f);
+  for (Index b : hole.boundary) {
+    const Vec3f l = frame.to_local(positions[b]);
+    const int s = sector_of(l.x(), l.y());
+    const float d = std::hypot(l.x(), l.y());
+    rho[s] = rho[s] < 0 ? d : std::min(rho[s], d);
+  }
+  std::vector<int> known;
+  for (int s = 0; s < kRotations; ++s)
+    if (rho[s] >= 0) known.push_back(s);
+  if (known.empty()) {
+    rho.fill(hole.radius);
+    return rho;
+  }
+  std::array<float, kRotations> out = rho;
+  for (int s = 0; s < kRotations; ++s) {
+    if (rho[s] >= 0) continue;
+    int prev = s, next = s, dp = 0, dn = 0;
+    while (rho[prev] < 0)
+      prev = (prev + kRotations - 1) % kRotations, ++dp;
+    while (rho[next] < 0)
+      next = (next + 1) % kRotations, ++dn;
+    out[s] = (rho[prev] * dn + rho[next] * dp) / float(dp + dn);
+  }
+  return out;
+}
+
+// Per-rotation whole-patch statistics of κ1, κ2, R, G, B over the candidate points that fall
+// outside the hole region once rotated by i × 15°.
+struct RotatedStats {
+  std::array<std::array<float, 15>, kRotations> geometry_color{};  // f1..f6 then g1..g9
+  std::array<std::size_t, kRotations> count{};
+};
+
+struct SectorItem {
+  float rho;
+  std::array<float, 5> v;  // κ1, κ2, R, G, B
+};
+
+struct Evaluated {
+  bool ok = false;
+  int reject = 0;  // 1 excluded, 2 sparse, 3 fold
+  LocalFrame frame;
+  std::size_t points = 0;
+  RotatedStats stats;
+};
+
+// The graph-connected points within `radius` of the centre point, in breadth-first order from
+// it (a fixed order: sums over them do not depend on which thread grew them).
+void grow_ball(const PointCloud& cloud, const KnnGraph& graph, RegionGrower& grower, Index center,
+               float radius, std::vector<Index>& out) {
+  out.clear();
+  const Vec3f c = cloud.positions[center];
+  const float r2 = radius * radius;
+  const Index seeds[1] = {center};
+  grower.grow(
+      graph, seeds, [&](Index i) { return (cloud.positions[i] - c).squaredNorm() <= r2; }, out);
+}
+
+// The compared disc: the points of `ball` within `radius` of the frame's origin in the plane and
+// within `radius` of it in height (a cylinder, so that relief does not thin the outer rings as a
+// 3-D ball would).
+void keep_disc(std::span<const Vec3f> pos, const LocalFrame& f, float radius,
+               std::span<const Index> ball, std::vector<Index>& out) {
+  out.clear();
+  for (Index i : ball) {
+    const Vec3f l = f.to_local(pos[i]);
+    if (l.x() * l.x() + l.y() * l.y() <= radius * radius && std::abs(l.z()) <= radius)
+      out.push_back(i);
+  }
+}
+
+}  // namespace
+
+Vec3f candidate_to_hole(const Vec3f& local, int rotation, bool mirrored) {
+  const double t = double(((rotation % 24) + 24) % 24) * kStep;
+  const double x = local.x(), y = mirrored ? -local.y() : local.y();
+  return {float(std::cos(t) * x - std::sin(t) * y), float(std::sin(t) * x + std::cos(t) * y),
+          local.z()};
+}
+
+Eigen::Matrix4f candidate_transform(const Candidate& candidate, const LocalFrame& hole_frame) {
+  Eigen::Matrix3f from, to, d;
+  from << candidate.frame.u, candidate.frame.v, candidate.frame.w;  // columns: local → world
+  to << hole_frame.u, hole_frame.v, hole_frame.w;
+  for (int c = 0; c < 3; ++c)
+    d.col(c) = candidate_to_hole(Vec3f::Unit(c), candidate.rotation, candidate.mirrored);
+  const Eigen::Matrix3f r = to * d * from.transpose();
+  Eigen::Matrix4f t = Eigen::Matrix4f::Identity();
+  t.topLeftCorner<3, 3>() = r;
+  t.topRightCorner<3, 1>() = hole_frame.origin - r * candidate.frame.origin;
+  return t;
+}
+
+CandidateRanking rank_candidates(const PointCloud& cloud, const SelectContext& ctx,
+                                 const HoleRegion& hole, const CandidateOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = cloud.size();
+  SCANMEND_CHECK(cloud.has_normals(), "rank_candidates needs normals");
+  SCANMEND_CHECK(ctx.tree && ctx.tree->size() == n, "rank_candidates needs a kd-tree of the cloud");
+  SCANMEND_CHECK(ctx.graph && ctx.graph->size() == n && ctx.graph->k >= 3,
+                 "rank_candidates needs the cloud's kNN graph");
+  SCANMEND_CHECK(ctx.k1.size() == ctx.k2.size() && (ctx.k1.empty() || ctx.k1.size() == n),
+                 "curvatures must be empty or one per point");
+  SCANMEND_CHECK(ctx.excluded.empty() || ctx.excluded.size() == n,
+                 "exclusion mask must be empty or one per point");
+  SCANMEND_CHECK(hole.radius > 0, "hole radius must be positive");
+  const auto report = [&](double f) {
+    if (options.progress) options.progress("select candidates", f);
+  };
+  report(0);
+  const std::span<const Vec3f> pos = cloud.positions;
+  const std::span<const Vec3f> colors = cloud.colors;
+  const bool has_color = cloud.has_colors();
+  CandidateRanking out;
+  out.spacing = ctx.spacing > 0 ? ctx.spacing : estimate_spacing(*ctx.tree).median_kth;
+  const float r = hole.radius;
+  const float big_r = options.context_factor * r;
+  out.context_radius = big_r;
+  // Patches are grown as graph-connected balls a little larger than R, then cut to the cylinder
+  // of radius R over their fitted plane.
+  const float grow_r = 1.25f * big_r;
+
+  // The hole's context: its own sheet within R of the centre, grown from the rim.
+  const Vec3f hn = hole.normal.normalized();
+  auto on_hole_sheet = [&](Index i) {
+    const Vec3f d = pos[i] - hole.center;
+    return d.squaredNorm() <= grow_r * grow_r && std::abs(d.dot(hn)) <= 0.5f * grow_r;
+  };
+  std::vector<Index> seeds = hole.boundary;
+  if (seeds.empty()) {
+    std::vector<Neighbor> nb;
+    ctx.tree->radius(hole.center, grow_r, nb);
+    for (const Neighbor& q : nb)
+      seeds.push_back(q.index);
+  }
+  RegionGrower grower(n);
+  std::vector<Index> ball, context;
+  grower.grow(*ctx.graph, seeds, on_hole_sheet, ball);
+  std::sort(ball.begin(), ball.end());  // order-independent sums
+  if (ball.size() >= 10) {
+    Vec3f up = mean_normal(cloud.normals, ball);
+    if (up.squaredNorm() == 0) up = hn;
+    const LocalFrame first = recenter_frame(fit_local_frame(pos, ball, up), hole.center);
+    keep_disc(pos, first, big_r, ball, context);
+    if (context.size() >= 10)
+      out.hole_frame = recenter_frame(fit_local_frame(pos, context, up), hole.center);
+  }
+  out.hole_context_points = context.size();
+  if (context.size() < 10) {
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
+  const LocalFrame& hf = out.hole_frame;
+  const std::array<float, kRotations> profile = hole_profile(pos, hole, hf);
+  out.hole_signature = compute_patch_signature(ctx.k1, ctx.k2, colors, context);
+  const float min_profile = *std::min_element(profile.begin(), profile.end());
+  double hole_area = 0;
+  for (float p : profile)
+    hole_area += 0.5 * double(std::min(p, big_r)) * std::min(p, big_r) * kStep;
+  const double context_area = std::max(1e-12, std::numbers::pi * big_r * big_r - hole_area);
+  const double density = double(context.size()) / context_area;
+  const double expected = density * std::numbers::pi * big_r * big_r;
+
+  PolarDescriptorOptions dopt;
+  dopt.rings = options.rings;
+  dopt.inner_radius = std::clamp(0.9f * min_profile, 0.f, 0.9f * big_r);
+  dopt.outer_radius = big_r;
+  dopt.min_weight = options.compare.min_weight;
+  const PolarDescriptor hole_desc =
+      compute_polar_descriptor(pos, ctx.k1, ctx.k2, colors, context, hf, dopt);
+  PolarCompareOptions copt = options.compare;
+  copt.height_floor = std::max(copt.height_floor, 0.02f * out.spacing);
+
+  // Candidate centres: a voxel cover at cover_factor × r; in each voxel the eligible point
+  // nearest the voxel's centre (ties by index), far enough from the hole.
+  const float cell = std::max(1e-12f, options.cover_factor * r);
+  const Eigen::AlignedBox3f box = bounding_box(cloud);
+  const float min_dist = options.min_center_distance * big_r;
+  struct Best {
+    float d2;
+    Index i;
+  };
+  std::unordered_map<std::uint64_t, Best> voxels;
+  for (Index i = 0; i < n; ++i) {
+    if (!ctx.excluded.empty() && ctx.excluded[i]) continue;
+    if ((pos[i] - hole.center).squaredNorm() < min_dist * min_dist) continue;
+    const Eigen::Array3f g = (pos[i] - box.min()).array() / cell;
+    const Eigen::Array3i gi = g.floor().cast<int>();
+    const std::uint64_t key =
+        (std::uint64_t(gi.x()) << 42) ^ (std::uint64_t(gi.y()) << 21) ^ std::uint64_t(gi.z());
+    const float d2 = (g - gi.cast<float>() - 0.5f).matrix().squaredNorm();
+    auto [it, inserted] = voxels.try_emplace(key, Best{d2, i});
+    if (!inserted && d2 < it->second.d2) it->second = {d2, i};
+  }
+  std::vector<Index> centers;
+  centers.reserve(voxels.size());
+  for (const auto& kv : voxels)
+    centers.push_back(kv.second.i);
+  std::sort(centers.begin(), centers.end());
+  out.centers = centers.size();
+  report(0.1);
+
+  // A candidate patch at centre c: the graph-connected ball, its frame, the disc; rejected when
+  // it holds an excluded point, is sparse (border, thin part, an undetected hole) or folds.
+  auto build_patch = [&](Index c, RegionGrower& g, std::vector<Index>& ball,
+                         std::vector<Index>& disc, LocalFrame& f) -> int {
+    grow_ball(cloud, *ctx.graph, g, c, grow_r, ball);
+    if (ball.size() < 10) return 2;
+    const Vec3f nrm = mean_normal(cloud.normals, ball);
+    f = recenter_frame(fit_local_frame(pos, ball, nrm), pos[c]);
+    keep_disc(pos, f, big_r, ball, disc);
+    if (!ctx.excluded.empty())
+      for (Index i : disc)
+        if (ctx.excluded[i]) return 1;
+    if (double(disc.size()) < options.min_fill_fraction * expected || disc.size() < 10) return 2;
+    // Refit on the annulus outside the hole-sized disc, like the hole's frame.
+    std::vector<Index> annulus;
+    for (Index i : disc) {
+      const Vec3f l = f.to_local(pos[i]);
+      if (std::hypot(l.x(), l.y()) > min_profile) annulus.push_back(i);
+    }
+    if (annulus.size() >= 10) f = recenter_frame(fit_local_frame(pos, annulus, nrm), pos[c]);
+    float min_dot = 1;
+    for (Index i : disc)
+      min_dot = std::min(min_dot, cloud.normals[i].dot(f.w));
+    if (f.rms_height / big_r > options.max_relative_rms_height || min_dot < options.min_normal_dot)
+      return 3;
+    return 0;
+  };
+
+  // Evaluate each centre: its disc, fold test, per-rotation signatures.
+  std::vector<Evaluated> eval(centers.size());
+#pragma omp parallel
+  {
+    RegionGrower g(n);
+    std::vector<Index> ball, disc;
+    std::array<std::vector<SectorItem>, kRotations> by_sector;
+    std::vector<double> psum;
+    std::vector<float> pmax, pmin;
+#pragma omp for schedule(dynamic, 8)
+    for (std::ptrdiff_t ci = 0; ci < std::ptrdiff_t(centers.size()); ++ci) {
+      Evaluated& e = eval[ci];
+      LocalFrame f;
+      e.reject = build_patch(centers[ci], g, ball, disc, f);
+      e.points = disc.size();
+      if (e.reject) continue;
+      e.frame = f;
+      // Stats per rotation: a point in candidate sector s lands in hole sector s + i and counts
+      // when it lies beyond the hole's profile there. Per sector, the points sorted by radius
+      // (descending) and prefix statistics give each rotation's share by one binary search.
+      std::array<std::array<double, 5>, kRotations> sum{};
+      std::array<std::array<float, 5>, kRotations> mx, mn;
+      for (auto& a : mx)
+        a.fill(-std::numeric_limits<float>::max());
+      for (auto& a : mn)
+        a.fill(std::numeric_limits<float>::max());
+      for (auto& sec : by_sector)
+        sec.clear();
+      for (Index i : disc) {
+        const Vec3f l = f.to_local(pos[i]);
+        SectorItem item;
+        item.rho = std::hypot(l.x(), l.y());
+        item.v = {ctx.k1.empty() ? 0.f : ctx.k1[i], ctx.k2.empty() ? 0.f : ctx.k2[i], 0, 0, 0};
+        if (has_color) item.v[2] = colors[i][0], item.v[3] = colors[i][1], item.v[4] = colors[i][2];
+        by_sector[sector_of(l.x(), l.y())].push_back(item);
+      }
+      for (int sec = 0; sec < kRotations; ++sec) {
+        auto& items = by_sector[sec];
+        std::stable_sort(items.begin(), items.end(),
+                         [](const SectorItem& a, const SectorItem& b) { return a.rho > b.rho; });
+        const std::size_t m = items.size();
+        psum.assign((m + 1) * 5, 0.0);
+        pmax.assign((m + 1) * 5, -std::numeric_limits<float>::max());
+        pmin.assign((m + 1) * 5, std::numeric_limits<float>::max());
+        for (std::size_t k = 0; k < m; ++k)
+          for (int q = 0; q < 5; ++q) {
+            psum[(k + 1) * 5 + q] = psum[k * 5 + q] + items[k].v[q];
+            pmax[(k + 1) * 5 + q] = std::max(pmax[k * 5 + q], items[k].v[q]);
+            pmin[(k + 1) * 5 + q] = std::min(pmin[k * 5 + q], items[k].v[q]);
+          }
+        for (int rot = 0; rot < kRotations; ++rot) {
+          const float limit = profile[(sec + rot) % kRotations];
+          const std::size_t k = std::size_t(
+              std::partition_point(items.begin(), items.end(),
+                                   [&](const SectorItem& it) { return it.rho > limit; }) -
+              items.begin());
+          if (k == 0) continue;
+          e.stats.count[rot] += k;
+          for (int q = 0; q < 5; ++q) {
+            sum[rot][q] += psum[k * 5 + q];
+            mx[rot][q] = std::max(mx[rot][q], pmax[k * 5 + q]);
+            mn[rot][q] = std::min(mn[rot][q], pmin[k * 5 + q]);
+          }
+        }
+      }
+      for (int rot = 0; rot < kRotations; ++rot) {
+        const std::size_t cnt = e.stats.count[rot];
+        auto& sig = e.stats.geometry_color[rot];
+        if (cnt == 0) continue;
+        for (int q = 0; q < 5; ++q) {
+          sig[3 * q] = float(sum[rot][q] / double(cnt));
+          sig[3 * q + 1] = mx[rot][q];
+          sig[3 * q + 2] = mn[rot][q];
+        }
+      }
+      e.ok = true;
+    }
+  }
+  std::vector<std::size_t> valid;
+  for (std::size_t ci = 0; ci < eval.size(); ++ci) {
+    if (eval[ci].ok) valid.push_back(ci);
+    out.rejected_excluded += eval[ci].reject == 1;
+    out.rejected_sparse += eval[ci].reject == 2;
+    out.rejected_fold += eval[ci].reject == 3;
+  }
+  out.evaluated = valid.size();
+  report(0.6);
+  if (valid.empty()) {
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report(1);
+    return out;
+  }
+
+  // Eq. 8–9 over every (candidate, rotation) pair: d_max spans them all.
+  auto signature_rank = [&](int offset, int m, std::span<const float> ref,
+                            std::span<const float> weights) {
+    std::vector<float> rows;
+    rows.reserve(valid.size() * kRotations * m);
+    for (std::size_t ci : valid)
+      for (int rot = 0; rot < kRotations; ++rot)
+        for (int j = 0; j < m; ++j)
+          rows.push_back(eval[ci].stats.geometry_color[rot][offset + j]);
+    const std::vector<float> sim = signature_similarity(ref, rows, weights, options.sensitivity);
+    std::vector<Candidate> list;
+    list.reserve(valid.size());
+    for (std::size_t a = 0; a < valid.size(); ++a) {
+      const Evaluated& e = eval[valid[a]];
+      Candidate cand;
+      cand.center_index = centers[valid[a]];
+      cand.center = pos[cand.center_index];
+      cand.frame = e.frame;
+      cand.patch_points = e.points;
+      cand.signature_similarity = -1;
+      for (int rot = 0; rot < kRotations; ++rot) {
+        const float s = e.stats.count[rot] ? sim[a * kRotations + rot] : 0.f;
+        if (s > cand.signature_similarity)
+          cand.signature_similarity = s, cand.signature_rotation = rot;
+      }
+      cand.rotation = cand.signature_rotation;
+      cand.score = cand.signature_similarity;
+      cand.dense_distance = std::numeric_limits<float>::infinity();
+      list.push_back(cand);
+    }
+    std::stable_sort(list.begin(), list.end(), [](const Candidate& a, const Candidate& b) {
+      return a.signature_similarity > b.signature_similarity;
+    });
+    return list;
+  };
+  const auto& hs = out.hole_signature;
+  out.geometry = signature_rank(0, 6, hs.geometry, options.geometry_weights);
+  if (has_color) out.color = signature_rank(6, 9, hs.color, options.color_weights);
+
+  if (options.dense_rerank) {
+    // The dense comparison of one patch: its polar grid in `angle_steps` frames turned by
+    // 15° / angle_steps, each at 24 rotations × (1 or 2) mirrors; the best turn is kept in the
+    // candidate's frame so that (rotation, mirrored) keep their 15° meaning.
+    const int steps = std::max(1, options.angle_steps);
+    auto dense = [&](Candidate& cand, std::span<const Index> disc, bool color) {
+      const LocalFrame base = cand.frame;
+      float best = std::numeric_limits<float>::infinity();
+      for (int k = 0; k < steps; ++k) {
+        LocalFrame f = base;
+        const float t = float(kStep) * float(k) / float(steps);
+        f.u = (std::cos(t) * base.u + std::sin(t) * base.v).normalized();
+        f.v = base.w.cross(f.u).normalized();
+        const PolarDescriptor d =
+            compute_polar_descriptor(pos, ctx.k1, ctx.k2, colors, disc, f, dopt);
+        for (int m = 0; m < (options.allow_mirror ? 2 : 1); ++m)
+          for (int rot = 0; rot < kRotations; ++rot) {
+            const PolarDistance pd = compare_polar(hole_desc, d, rot, m == 1, copt);
+            const float v = color ? pd.color : pd.geometry;
+            if (v < best) best = v, cand.rotation = rot, cand.mirrored = m == 1, cand.frame = f;
+          }
+      }
+      cand.dense_distance = best;
+      cand.score = std::isfinite(best) ? 1.f / (1.f + best) : 0.f;
+    };
+    auto by_distance = [](const Candidate& a, const Candidate& b) {
+      return a.dense_distance < b.dense_distance;
+    };
+    auto rerank = [&](std::vector<Candidate>& list, bool color) {
+      if (list.size() > options.rerank_count) list.resize(options.rerank_count);
+#pragma omp parallel
+      {
+        RegionGrower g(n);
+        std::vector<Index> ball, disc;
+#pragma omp for schedule(dynamic, 1)
+        for (std::ptrdiff_t a = 0; a < std::ptrdiff_t(list.size()); ++a) {
+          grow_ball(cloud, *ctx.graph, g, list[a].center_index, grow_r, ball);
+          keep_disc(pos, list[a].frame, big_r, ball, disc);
+          dense(list[a], disc, color);
+        }
+      }
+      std::stable_sort(list.begin(), list.end(), by_distance);
+      // Translation refinement of the best few: the cover is only cover_factor × r fine, so
+      // try every eligible point within one cover cell of each and keep the best centre.
+      const std::size_t refine = std::min(options.refine_count, list.size());
+      std::vector<Neighbor> nb;
+      for (std::size_t a = 0; a < refine; ++a) {
+        ctx.tree->radius(list[a].center, cell, nb);
+        std::vector<Candidate> trial(nb.size());
+        std::vector<std::uint8_t> ok(nb.size(), 0);
+#pragma omp parallel
+        {
+          RegionGrower g(n);
+          std::vector<Index> ball, disc;
+#pragma omp for schedule(dynamic, 1)
+          for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(nb.size()); ++q) {
+            const Index c = nb[q].index;
+            if (c == list[a].center_index) continue;
+            if (!ctx.excluded.empty() && ctx.excluded[c]) continue;
+            if ((pos[c] - hole.center).squaredNorm() < min_dist * min_dist) continue;
+            Candidate& t = trial[q];
+            if (build_patch(c, g, ball, disc, t.frame) != 0) continue;
+            t.center_index = c, t.center = pos[c], t.patch_points = disc.size();
+            dense(t, disc, color);
+            ok[q] = 1;
+          }
+        }
+        for (std::size_t q = 0; q < nb.size(); ++q) {
+          if (!ok[q] || !(trial[q].dense_distance < list[a].dense_distance)) continue;
+          const float sim = list[a].signature_similarity;
+          const int srot = list[a].signature_rotation;
+          list[a] = trial[q];
+          list[a].signature_similarity = sim, list[a].signature_rotation = srot;
+        }
+      }
+      std::stable_sort(list.begin(), list.end(), by_distance);
+      // Two candidates may have been refined onto the same centre: keep the first.
+      std::vector<Candidate> unique;
+      for (const Candidate& c : list) {
+        bool seen = false;
+        for (const Candidate& u : unique)
+          seen |= u.center_index == c.center_index;
+        if (!seen) unique.push_back(c);
+      }
+      list = std::move(unique);
+    };
+    rerank(out.geometry, false);
+    report(0.8);
+    if (has_color) rerank(out.color, true);
+  }
+  if (out.geometry.size() > options.top) out.geometry.resize(options.top);
+  if (out.color.size() > options.top) out.color.resize(options.top);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report(1);
+  return out;
+}
+
+}  // namespace scanmend

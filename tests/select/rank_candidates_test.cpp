@@ -1,0 +1,230 @@
+// Automatic patch selection (§5.2) on synthetic scenes with a known best source patch.
+#include "scanmend/select/rank_candidates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <Eigen/LU>
+
+#include "scanmend/core/error.h"
+#include "select/select_fixtures.h"
+
+namespace scanmend {
+namespace {
+
+using test::ContextHolder;
+using test::Scene;
+
+constexpr float kPeriod = 20.f;
+
+// An asymmetric relief repeated on a 20 × 20 lattice: an elongated bump at 30° and a round one
+// off its axis, so that only a translation by the lattice (no rotation, no mirror) maps it onto
+// itself. Features are a few spacings wide, like the hole (radius 5).
+float relief(float x, float y) {
+  const float ax = std::remainder(x - 6.f, kPeriod), ay = std::remainder(y - 7.f, kPeriod);
+  const float c = std::cos(0.5236f), s = std::sin(0.5236f);
+  const float a = c * ax + s * ay, b = -s * ax + c * ay;
+  const float bx = std::remainder(x - 6.f, kPeriod), by = std::remainder(y - 14.f, kPeriod);
+  return 1.5f * std::exp(-(a * a / (2 * 3.5f * 3.5f) + b * b / (2 * 1.8f * 1.8f))) +
+         1.0f * std::exp(-(bx * bx + by * by) / (2 * 2.0f * 2.0f));
+}
+
+struct Outcome {
+  float offset = 0, angle = 0;
+  bool ok = false;
+};
+
+Outcome judge_relief(const CandidateRanking& r, const HoleRegion& hole) {
+  Outcome o;
+  if (r.geometry.empty()) return o;
+  const Candidate& best = r.geometry.front();
+  o.offset = test::lattice_offset(best.center, hole.center, kPeriod);
+  o.angle = test::map_angle_error(test::world_map(best, r.hole_frame), Eigen::Matrix2f::Identity());
+  o.ok = o.offset <= 2.5f && o.angle <= 12.f;
+  return o;
+}
+
+CandidateRanking rank_relief(float cx, float cy, bool dense, HoleRegion* hole_out = nullptr) {
+  Scene s = test::make_scene(100, 100, 1.f, relief);
+  HoleRegion hole = test::punch_hole(s, cx, cy, 5.f, 1.5f, relief);
+  ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
+  CandidateOptions opt;
+  opt.dense_rerank = dense;
+  CandidateRanking r = rank_candidates(s.cloud, h.ctx, hole, opt);
+  if (hole_out) *hole_out = hole;
+  return r;
+}
+
+// The relief must be continued from a lattice-equivalent place with the right rotation; the
+// paper's whole-patch signatures alone cannot tell where in the lattice cell or at which
+// rotation, the dense re-ranking can (the measurement behind docs/select.md).
+TEST(RankCandidates, RepeatedReliefPicksLatticeEquivalentPatchAndRotation) {
+  const float holes[4][2] = {{47, 52}, {52, 64}, {28, 61}, {55, 30}};
+  int dense_ok = 0, signature_ok = 0;
+  for (const auto& c : holes) {
+    HoleRegion hole;
+    const CandidateRanking dense = rank_relief(c[0], c[1], true, &hole);
+    const CandidateRanking sig = rank_relief(c[0], c[1], false);
+    const Outcome d = judge_relief(dense, hole), g = judge_relief(sig, hole);
+    std::cout << "hole (" << c[0] << ", " << c[1] << "): dense offset " << d.offset << " angle "
+              << d.angle << " | signature-only offset " << g.offset << " angle " << g.angle
+              << " | candidates " << dense.evaluated << "/" << dense.centers << "\n";
+    dense_ok += d.ok, signature_ok += g.ok;
+    EXPECT_TRUE(d.ok) << "dense choice at lattice offset " << d.offset << ", angle error "
+                      << d.angle;
+    ASSERT_FALSE(dense.geometry.empty());
+    EXPECT_FALSE(dense.geometry.front().mirrored);
+    EXPECT_GT(dense.rejected_excluded, 0u);  // the border ring is excluded
+  }
+  std::cout << "relief: dense re-ranking right in " << dense_ok << "/4, signatures alone in "
+            << signature_ok << "/4\n";
+  EXPECT_EQ(dense_ok, 4);
+  EXPECT_LT(signature_ok, dense_ok);
+}
+
+// Stripes with an asymmetric profile, at 20°: the chosen colour patch, mapped onto the hole,
+// must continue them (same gradient direction, same phase).
+TEST(RankCandidates, StripedColourContinuesTheStripes) {
+  const float period = 12.f, theta = 20.f * float(std::numbers::pi) / 180.f;
+  const Eigen::Vector2f g(std::cos(theta), std::sin(theta));
+  auto phase = [&](float x, float y) { return g.dot(Eigen::Vector2f(x, y)); };
+  auto color = [&](float x, float y) {
+    const float t = 2 * float(std::numbers::pi) * phase(x, y) / period;
+    return Vec3f(0.5f + 0.3f * std::sin(t) + 0.15f * std::sin(2 * t + 0.7f),
+                 0.4f + 0.2f * std::sin(t + 2.f), 0.5f);
+  };
+  auto flat = [](float, float) { return 0.f; };
+  Scene s = test::make_scene(80, 80, 1.f, flat, color);
+  const HoleRegion hole = test::punch_hole(s, 40.f, 40.f, 5.f, 1.5f, flat);
+  ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
+  const CandidateRanking r = rank_candidates(s.cloud, h.ctx, hole);
+  ASSERT_FALSE(r.color.empty());
+  const Candidate& best = r.color.front();
+  const Eigen::Vector2f mg = test::world_map(best, r.hole_frame) * g;
+  const float angle =
+      std::acos(std::clamp(mg.normalized().dot(g), -1.f, 1.f)) * 180.f / float(std::numbers::pi);
+  const float dphase = std::remainder(
+      phase(best.center.x(), best.center.y()) - phase(hole.center.x(), hole.center.y()), period);
+  std::cout << "stripes: gradient angle error " << angle << " deg, phase error " << dphase
+            << ", rotation " << best.rotation << (best.mirrored ? " mirrored" : "")
+            << ", dense distance " << best.dense_distance << "\n";
+  EXPECT_LE(angle, 10.f);
+  EXPECT_LE(std::abs(dphase), 2.f);
+  // Separate rankings: on this flat plane the geometry ranking exists but says nothing of colour.
+  EXPECT_FALSE(r.geometry.empty());
+}
+
+// A chiral motif around the hole whose only copy is its mirror image elsewhere: only the mirrored
+// comparison finds it.
+TEST(RankCandidates, MirrorOnlyMatchIsFoundMirrored) {
+  const Vec3f a(25, 30, 0), b(75, 30, 0);
+  auto motif = [](float dx, float dy) {
+    const float rho = std::hypot(dx, dy), phi = std::atan2(dy, dx);
+    const float win =
+        rho < 13.f ? 0.5f + 0.5f * std::cos(float(std::numbers::pi) * rho / 13.f) : 0.f;
+    const float two_pi = 2 * float(std::numbers::pi);
+    return Vec3f(0.5f + 0.35f * win * std::sin(3 * phi + two_pi * rho / 6.f),
+                 0.5f + 0.3f * win * std::cos(phi + two_pi * rho / 8.f), 0.5f);
+  };
+  auto color = [&](float x, float y) {
+    if (std::hypot(x - a.x(), y - a.y()) < 14.f) return motif(x - a.x(), y - a.y());
+    if (std::hypot(x - b.x(), y - b.y()) < 14.f) return motif(x - b.x(), -(y - b.y()));
+    return Vec3f(0.5f, 0.5f, 0.5f);
+  };
+  auto flat = [](float, float) { return 0.f; };
+  Scene s = test::make_scene(100, 60, 1.f, flat, color);
+  const HoleRegion hole = test::punch_hole(s, a.x(), a.y(), 5.f, 1.5f, flat);
+  ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
+  const CandidateRanking r = rank_candidates(s.cloud, h.ctx, hole);
+  ASSERT_FALSE(r.color.empty());
+  const Candidate& best = r.color.front();
+  Eigen::Matrix2f reflect;
+  reflect << 1, 0, 0, -1;
+  const float angle = test::map_angle_error(test::world_map(best, r.hole_frame), reflect);
+  const float off = std::hypot(best.center.x() - b.x(), best.center.y() - b.y());
+  CandidateOptions no_mirror;
+  no_mirror.allow_mirror = false;
+  const CandidateRanking rn = rank_candidates(s.cloud, h.ctx, hole, no_mirror);
+  ASSERT_FALSE(rn.color.empty());
+  std::cout << "mirror: best at " << off << " from the mirror copy, angle error " << angle
+            << ", distance " << best.dense_distance << " (best without mirrors "
+            << rn.color.front().dense_distance << ")\n";
+  EXPECT_TRUE(best.mirrored);
+  EXPECT_LE(off, 2.5f);
+  EXPECT_LE(angle, 12.f);
+  EXPECT_LT(best.dense_distance, 0.5f * rn.color.front().dense_distance);
+}
+
+// Tall egg-crate relief on the right half (amplitude 6, period 16, against R = 8): its patches
+// fit no plane, they are rejected as folds; the flat left half gives the candidates.
+TEST(RankCandidates, RejectsFoldsAndBorders) {
+  auto ridge = [](float x, float y) {
+    const float blend = std::clamp((x - 45.f) / 10.f, 0.f, 1.f);
+    const float k = 2 * float(std::numbers::pi) / 16.f;
+    return blend * 6.f * std::sin(k * x) * std::sin(k * y);
+  };
+  Scene s = test::make_scene(100, 60, 1.f, ridge);
+  const HoleRegion hole = test::punch_hole(s, 30.f, 30.f, 5.f, 1.5f, ridge);
+  ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
+  const CandidateRanking r = rank_candidates(s.cloud, h.ctx, hole);
+  EXPECT_GT(r.rejected_fold, 0u) << "sparse " << r.rejected_sparse << " excluded "
+                                 << r.rejected_excluded << " of " << r.centers;
+  EXPECT_GT(r.rejected_excluded, 0u);
+  ASSERT_FALSE(r.geometry.empty());
+  for (const Candidate& c : r.geometry) {
+    EXPECT_LT(c.center.x(), 50.f) << "a candidate on the egg crate";
+    EXPECT_GE((c.center - hole.center).norm(), 2 * r.context_radius - 1e-3f);
+  }
+}
+
+TEST(RankCandidates, DeterministicWhateverTheThreadCount) {
+  Scene s = test::make_scene(80, 80, 1.f, relief);
+  const HoleRegion hole = test::punch_hole(s, 40.f, 41.f, 5.f, 1.5f, relief);
+  ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const CandidateRanking one = rank_candidates(s.cloud, h.ctx, hole);
+  omp_set_num_threads(std::max(2, threads));
+  const CandidateRanking many = rank_candidates(s.cloud, h.ctx, hole);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(one.geometry.size(), many.geometry.size());
+  ASSERT_FALSE(one.geometry.empty());
+  for (std::size_t i = 0; i < one.geometry.size(); ++i) {
+    EXPECT_EQ(one.geometry[i].center_index, many.geometry[i].center_index);
+    EXPECT_EQ(one.geometry[i].rotation, many.geometry[i].rotation);
+    EXPECT_EQ(one.geometry[i].dense_distance, many.geometry[i].dense_distance);
+    EXPECT_EQ(one.geometry[i].signature_similarity, many.geometry[i].signature_similarity);
+  }
+}
+
+TEST(RankCandidates, CandidateToHoleRotatesThenMirrors) {
+  const Vec3f p = candidate_to_hole(Vec3f(1, 0, 2), 6, false);  // 90°
+  EXPECT_NEAR(p.x(), 0, 1e-6);
+  EXPECT_NEAR(p.y(), 1, 1e-6);
+  EXPECT_EQ(p.z(), 2);
+  const Vec3f q = candidate_to_hole(Vec3f(0, 1, 0), 0, true);
+  EXPECT_NEAR(q.y(), -1, 1e-6);
+  // The world transform: candidate frame turned 90° about z against the hole frame, rotation 6
+  // (90°) undoes it; origins map onto each other; mirroring flips the determinant.
+  Candidate c;
+  c.frame.origin = Vec3f(10, 0, 1);
+  c.frame.u = Vec3f::UnitY(), c.frame.v = -Vec3f::UnitX(), c.frame.w = Vec3f::UnitZ();
+  c.rotation = 6;
+  LocalFrame hole;
+  hole.origin = Vec3f(0, 5, 0);
+  const Eigen::Matrix4f t = candidate_transform(c, hole);
+  const Vec3f moved = (t * Eigen::Vector4f(11, 2, 1.5f, 1)).head<3>();
+  EXPECT_LT((moved - Vec3f(1, 7, 0.5f)).norm(), 1e-5f);  // a pure translation here
+  c.mirrored = true;
+  const Eigen::Matrix3f mirrored = candidate_transform(c, hole).topLeftCorner<3, 3>();
+  EXPECT_NEAR(mirrored.determinant(), -1.f, 1e-5f);
+  EXPECT_THROW(rank_candidates(PointCloud{}, SelectContext{}, HoleRegion{}), PreconditionError);
+}
+
+}  // namespace
+}  // namespace scanmend
