@@ -206,10 +206,124 @@ double agreement(const std::vector<Vec3f>& a, const std::vector<Vec3f>& ref) {
   return total ? double(ok) / double(total) : 0;
 }
 
-// Options from the environment (DETECT_FAN, DETECT_EMPTY, DETECT_CELL, DETECT_COVER), for tuning.
+// The real holes of a scan given as a mesh: loops of boundary edges (edges of one triangle),
+// one vertex list per connected loop, largest first (on an open scan, the outer border).
+std::vector<std::vector<Index>> mesh_boundary_loops(const PointCloud& cloud) {
+  std::vector<std::pair<std::uint64_t, int>> edges;
+  for (const auto& t : cloud.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const Index a = t[std::size_t(e)], b = t[std::size_t((e + 1) % 3)];
+      edges.emplace_back((std::uint64_t(std::min(a, b)) << 32) | std::max(a, b), 1);
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<Index> parent(cloud.size());
+  for (Index i = 0; i < cloud.size(); ++i)
+    parent[i] = i;
+  auto find = [&](Index x) {
+    while (parent[x] != x)
+      x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<char> on(cloud.size(), 0);
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first)
+      ++j;
+    if (j - i == 1) {
+      const Index a = Index(edges[i].first >> 32), b = Index(edges[i].first & 0xffffffffu);
+      on[a] = on[b] = 1;
+      parent[find(a)] = find(b);
+    }
+    i = j;
+  }
+  std::vector<std::vector<Index>> loops;
+  std::vector<int> id(cloud.size(), -1);
+  for (Index i = 0; i < cloud.size(); ++i) {
+    if (!on[i]) continue;
+    const Index r = find(i);
+    if (id[r] < 0) {
+      id[r] = int(loops.size());
+      loops.emplace_back();
+    }
+    loops[std::size_t(id[r])].push_back(i);
+  }
+  std::sort(loops.begin(), loops.end(),
+            [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return loops;
+}
+
+// Scores the detection against the mesh's boundary loops of at least `min_loop` vertices: a
+// loop is found by a hole (or by the border) when at least half of the loop's vertices have a
+// detected point within 2 s; boundary precision = detected hole points within 2 s of a
+// boundary vertex of the mesh.
+void score_real_rims(const PointCloud& cloud, const HoleDetectionResult& res, float s,
+                     std::size_t min_loop) {
+  const auto loops = mesh_boundary_loops(cloud);
+  std::vector<Vec3f> bverts;
+  for (const auto& l : loops)
+    for (Index i : l)
+      bverts.push_back(cloud.positions[i]);
+  if (bverts.empty()) return;
+  const KdTree bt(bverts);
+  auto covered = [&](const std::vector<Index>& det, const std::vector<Index>& loop) {
+    if (det.empty()) return 0.0;
+    std::vector<Vec3f> dp;
+    for (Index i : det)
+      dp.push_back(cloud.positions[i]);
+    const KdTree dt(dp);
+    std::size_t hit = 0;
+    for (Index i : loop)
+      if (std::sqrt(dt.nearest(cloud.positions[i]).sq_distance) <= 2 * s) ++hit;
+    return double(hit) / double(loop.size());
+  };
+  std::size_t real = 0, by_hole = 0, by_border = 0, good = 0, total = 0;
+  std::vector<Index> all_holes;
+  for (const auto& h : res.holes) {
+    all_holes.insert(all_holes.end(), h.boundary.begin(), h.boundary.end());
+    for (Index i : h.boundary) {
+      ++total;
+      if (std::sqrt(bt.nearest(cloud.positions[i]).sq_distance) <= 2 * s) ++good;
+    }
+  }
+  for (const auto& l : loops) {
+    if (l.size() < min_loop) continue;
+    ++real;
+    const double ch = covered(all_holes, l), cb = covered(res.border, l);
+    if (ch >= 0.5)
+      ++by_hole;
+    else if (cb >= 0.5)
+      ++by_border;
+    if (std::getenv("DETECT_VERBOSE")) {
+      std::size_t flagged = 0;
+      for (Index i : l)
+        flagged += res.boundary_flags[i] ? 1 : 0;
+      std::printf(
+          "   mesh loop %zu vertices: covered by holes %.2f, by border %.2f, open-fan flagged "
+          "%.2f\n",
+          l.size(), ch, cb, double(flagged) / double(l.size()));
+    }
+  }
+  std::printf(
+      "   mesh boundary loops >= %zu vertices: %zu, found as holes %zu, as border %zu | hole "
+      "boundary precision %.3f\n",
+      min_loop, real, by_hole, by_border, total ? double(good) / double(total) : 0.0);
+}
+
+// Options from the environment (DETECT_FAN, DETECT_SHIFT, DETECT_PROBE, DETECT_CLEAR, DETECT_K,
+// DETECT_CELL, DETECT_EMPTY, DETECT_COVER, DETECT_CURVES, DETECT_INWARD, DETECT_PAR, DETECT_CEMPTY,
+// ...), for tuning without rebuilding.
 DetectOptions options_from_env() {
   DetectOptions o;
   if (const char* v = std::getenv("DETECT_FAN")) o.fan_angle_deg = std::stof(v);
+  if (const char* v = std::getenv("DETECT_SHIFT")) o.fan_centroid_shift = std::stof(v);
+  if (const char* v = std::getenv("DETECT_PROBE")) o.fan_probe_spacings = std::stof(v);
+  if (const char* v = std::getenv("DETECT_CLEAR")) o.fan_probe_clearance = std::stof(v);
+  if (const char* v = std::getenv("DETECT_CURVES")) o.rim_curve_holes = std::stoi(v) != 0;
+  if (const char* v = std::getenv("DETECT_INWARD")) o.min_inward_fraction = std::stof(v);
+  if (const char* v = std::getenv("DETECT_PAR")) o.min_rim_parallel = std::stof(v);
+  if (const char* v = std::getenv("DETECT_CEMPTY")) o.min_curve_empty_ratio = std::stof(v);
+  if (const char* v = std::getenv("DETECT_SADDLE")) o.min_saddle_cells = std::stof(v);
+  if (const char* v = std::getenv("DETECT_K")) o.boundary_k = std::size_t(std::stoi(v));
   if (const char* v = std::getenv("DETECT_EMPTY")) o.min_empty_ratio = std::stof(v);
   if (const char* v = std::getenv("DETECT_CELL")) o.cell_factor = std::stof(v);
   if (const char* v = std::getenv("DETECT_COVER")) o.min_rim_coverage = std::stof(v);
@@ -264,9 +378,10 @@ int main(int argc, char** argv) {
       auto ne = estimate_normals(tmp, g);
       orient_normals_mst(tmp, g, ne.normals);
       std::printf(
-          "%s complete: points %zu holes %zu border %zu (%.2fs) cell %.5f s %.5f | orientation "
-          "agreeing with mesh: labels %.4f (by labels %zu) mst %.4f\n",
-          name, model.size(), res.holes.size(), res.border.size(), t, res.cell_size, s,
+          "%s complete: points %zu holes %zu border %zu false boundary points %.4f (%.2fs) cell "
+          "%.5f s %.5f | orientation agreeing with mesh: labels %.4f (by labels %zu) mst %.4f\n",
+          name, model.size(), res.holes.size(), res.border.size(),
+          double(res.diagnostics.boundary_points) / double(model.size()), t, res.cell_size, s,
           agreement(res.oriented_normals, ref), res.diagnostics.oriented_by_labels,
           agreement(ne.normals, ref));
       for (const auto& h : res.holes)
@@ -344,16 +459,19 @@ int main(int argc, char** argv) {
     t = now() - t;
     const auto& d = res.diagnostics;
     std::printf(
-        "%s: points %zu holes %zu border %zu | %.2fs (spacing %.2f boundary %.2f field %.2f flood "
+        "%s: points %zu (outliers %zu) holes %zu border %zu | %.2fs (spacing %.2f boundary %.2f "
+        "field %.2f flood "
         "%.2f holes %.2f) cells %zu blocks %zu/%zu maxima %zu passages %zu leaks %zu membranes "
         "%zu\n",
-        name, cloud.size(), res.holes.size(), res.border.size(), t, d.seconds_spacing,
+        name, cloud.size(), d.outliers, res.holes.size(), res.border.size(), t, d.seconds_spacing,
         d.seconds_boundary, d.seconds_field, d.seconds_flood, d.seconds_holes, d.stored_cells,
         d.stored_blocks, d.total_blocks, d.maxima, d.passages, d.leaks, d.membranes);
     std::printf(
-        "   rejected: shallow %zu small %zu one-sided %zu coverage %zu empty %zu border %zu\n",
+        "   rejected: shallow %zu small %zu one-sided %zu coverage %zu empty %zu border %zu | "
+        "holes from rim curves %zu\n",
         d.rejected_membranes, d.rejected_small, d.rejected_one_sided, d.rejected_coverage,
-        d.rejected_empty, d.border_membranes);
+        d.rejected_empty, d.border_membranes, d.curve_holes);
+    if (!cloud.triangles.empty()) score_real_rims(cloud, res, res.mean_nn, 10);
     for (const auto& h : res.holes)
       std::printf("   hole %d centre (%.4f %.4f %.4f) r %.4f pts %zu conf %.2f closed %d\n", h.id,
                   h.center.x(), h.center.y(), h.center.z(), h.radius, h.boundary.size(),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <numeric>
 
@@ -11,7 +12,6 @@
 #include "scanmend/core/error.h"
 #include "scanmend/detect/boundary_curves.h"
 #include "scanmend/detect/open_fan.h"
-#include "scanmend/geometry/remove_outliers.h"
 #include "scanmend/spatial/kd_tree.h"
 #include "scanmend/spatial/knn_graph.h"
 #include "scanmend/spatial/spacing.h"
@@ -128,37 +128,51 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   auto t0 = Clock::now();
   if (options.progress) options.progress("spacing", 0.0);
   std::vector<Index> kept;  // working point j is input point kept[j]
-  if (options.remove_outliers && n_input > 32) {
-    const KdTree full(cloud.positions);
-    OutlierOptions oo;
-    oo.k = 16;
-    oo.std_ratio = 3.0f;
-    const OutlierResult sor = remove_statistical_outliers(full, oo);
-    // On evenly sampled surfaces σ is tiny, and the points of a hole's rim (neighbours on one
-    // side only, score ~1.3× the mean) exceed mean + 3σ: they must stay. An outlier must also
-    // score more than twice the mean neighbour distance.
-    std::vector<char> drop(n_input, 0);
-    std::vector<Neighbor> nb;
-    for (const Index i : sor.outliers) {
-      const std::size_t m = full.knn(cloud.positions[i], oo.k + 1, nb);
+  // One kNN graph serves the outlier scores, the open-fan test and the orientation: on the
+  // dragon the separate queries of the first version cost as much as the distance field.
+  const std::size_t graph_k = std::max<std::size_t>(16, options.boundary_k);
+  std::vector<Vec3f> pts = cloud.positions;
+  auto tree_ptr = std::make_unique<KdTree>(pts);
+  KnnGraph graph = build_knn_graph(*tree_ptr, graph_k);
+  if (options.remove_outliers && n_input > 32 && graph.k >= 16) {
+    // Statistical outlier removal (k = 16, 3 σ, as remove_statistical_outliers computes it, from
+    // the shared graph). On evenly sampled surfaces σ is tiny, and the points of a hole's rim
+    // (neighbours on one side only, score ~1.3× the mean) exceed mean + 3σ: they must stay. An
+    // outlier must also score more than twice the mean neighbour distance.
+    std::vector<float> score(n_input);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n_input); ++t) {
+      const auto d2 = graph.sq_distances_of(Index(t));
       double sum = 0;
-      for (std::size_t j = 1; j < m; ++j)
-        sum += std::sqrt(double(nb[j].sq_distance));
-      if (m > 1 && sum / double(m - 1) > 2.0 * double(sor.mean_distance)) drop[i] = 1;
+      for (std::size_t j = 0; j < 16; ++j)
+        sum += std::sqrt(double(d2[j]));
+      score[std::size_t(t)] = float(sum / 16.0);
     }
+    double sum = 0;  // serial, in index order: thread-count independent
+    for (const float v : score)
+      sum += v;
+    const double mean = sum / double(n_input);
+    double var = 0;
+    for (const float v : score)
+      var += (v - mean) * (v - mean);
+    const double threshold = mean + 3.0 * std::sqrt(var / double(n_input - 1));
     for (Index i = 0; i < n_input; ++i)
-      if (!drop[i]) kept.push_back(i);
+      if (!(score[i] > threshold && score[i] > 2.0 * mean)) kept.push_back(i);
   } else {
     kept.resize(n_input);
     std::iota(kept.begin(), kept.end(), Index(0));
   }
   diag.outliers = n_input - kept.size();
   diag.points_used = kept.size();
-  std::vector<Vec3f> pts(kept.size());
-  for (std::size_t j = 0; j < kept.size(); ++j)
-    pts[j] = cloud.positions[kept[j]];
+  if (kept.size() < n_input) {  // rare: rebuild on the kept points
+    for (std::size_t j = 0; j < kept.size(); ++j)
+      pts[j] = cloud.positions[kept[j]];
+    pts.resize(kept.size());
+    tree_ptr = std::make_unique<KdTree>(pts);
+    graph = build_knn_graph(*tree_ptr, graph_k);
+  }
   const std::size_t n = pts.size();
-  const KdTree tree(pts);
+  const KdTree& tree = *tree_ptr;
   const SpacingStats spacing = estimate_spacing(tree);
   result.spacing = spacing.median_kth;
   result.mean_nn = spacing.mean_nn;
@@ -173,11 +187,13 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   // --- Open-fan test on every point (§4): the rims the membranes will be made of -----------
   t0 = Clock::now();
   if (options.progress) options.progress("boundary test", 0.0);
-  const KnnGraph graph = build_knn_graph(tree, options.boundary_k);
   OpenFanOptions fan_options;
   fan_options.k = options.boundary_k;
   fan_options.gap_angle_deg = options.fan_angle_deg;
-  const OpenFanResult fan = open_fan_test(pts, graph, {}, fan_options);
+  fan_options.min_centroid_shift = options.fan_centroid_shift;
+  fan_options.probe_distance = options.fan_probe_spacings * spacing.median_kth;
+  fan_options.probe_clearance = options.fan_probe_clearance;
+  const OpenFanResult fan = open_fan_test(pts, tree, graph, {}, fan_options);
   diag.boundary_points = fan.boundary_points.size();
   diag.seconds_boundary = seconds_since(t0);
 
@@ -472,6 +488,63 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   const float r_curve = std::max(2.5f * spacing.median_kth, 1.5f * h);
   // Boundary points this close to a rim point join it (one spacing: the next point along the rim).
   const float r_grow = 1.5f * spacing.median_kth;
+  // The hole record of an accepted rim: orientation, loop, area, confidence, centre, radius.
+  auto finish_hole = [&](Hole& hole, const std::vector<Index>& boundary, const PlaneFit& fit,
+                         float coverage, float saddle, const Vec3f& saddle_at, bool two_sides) {
+    double parallel = 0;
+    Vec3f mean_normal = Vec3f::Zero();
+    for (const Index p : boundary) {
+      parallel += std::abs(fan.normals[p].dot(fit.normal));
+      mean_normal += oriented[p];
+    }
+    const float mean_radius = hole.radius;
+    if (mean_normal.dot(hole.normal) < 0) hole.normal = -hole.normal;
+    const LoopOrder loop = order_boundary_loop(pts, boundary);
+    hole.closed = loop.closed;
+    // Area enclosed by the inner rim: the polygon through the point nearest the centre in each
+    // of 36 angular sectors (the loop itself zig-zags between the rim's rows).
+    {
+      constexpr int sectors = 36;
+      std::vector<int> inner(sectors, -1);
+      std::vector<float> inner_d(sectors, 0.0f);
+      for (std::size_t j = 0; j < boundary.size(); ++j) {
+        const Vec3f d = pts[boundary[j]] - fit.center;
+        const float a = std::atan2(d.dot(fit.v), d.dot(fit.u));
+        const int sct = std::clamp(
+            int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors), 0,
+            sectors - 1);
+        const float dn = d.norm();
+        if (inner[std::size_t(sct)] < 0 || dn < inner_d[std::size_t(sct)]) {
+          inner[std::size_t(sct)] = int(j);
+          inner_d[std::size_t(sct)] = dn;
+        }
+      }
+      std::vector<Vec3f> poly;
+      for (const int j : inner)
+        if (j >= 0) poly.push_back(pts[boundary[std::size_t(j)]] - fit.center);
+      Vec3f area = Vec3f::Zero();
+      for (std::size_t j = 0; j < poly.size(); ++j)
+        area += 0.5f * poly[j].cross(poly[(j + 1) % poly.size()]);
+      hole.area = area.norm();
+    }
+    hole.saddle_distance = saddle;
+    hole.confidence =
+        coverage * float(parallel / double(boundary.size())) * (two_sides ? 1.0f : 0.75f);
+    hole.boundary = boundary;  // working indices; mapped to the input's at the end
+    hole.loop_order = loop.order;
+    // The saddle, where the fronts stopped furthest from the samples, is the paper's centre of
+    // the hole; it is kept when it lies within the rim (always, for a disc-like hole).
+    if ((saddle_at - fit.center).norm() < 0.5f * mean_radius) hole.center = saddle_at;
+    // The radius is the gap's inner radius: the 10th percentile of the boundary's distances to
+    // the centre (the open-fan test also keeps a second row of points behind the rim).
+    {
+      std::vector<float> dists;
+      for (const Index p : boundary)
+        dists.push_back((pts[p] - hole.center).norm());
+      std::nth_element(dists.begin(), dists.begin() + long(dists.size() / 10), dists.end());
+      hole.radius = dists[dists.size() / 10];
+    }
+  };
   std::vector<char> in_border(n, 0);
   std::vector<Hole> holes;
   std::vector<Neighbor> found;
@@ -535,13 +608,9 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     Hole hole;
     hole.center = fit.center;
     hole.normal = fit.normal;
-    double radius = 0, parallel = 0;
-    Vec3f mean_normal = Vec3f::Zero();
-    for (const Index p : boundary) {
+    double radius = 0;
+    for (const Index p : boundary)
       radius += (pts[p] - fit.center).norm();
-      parallel += std::abs(fan.normals[p].dot(fit.normal));
-      mean_normal += oriented[p];
-    }
     hole.radius = float(radius / double(boundary.size()));
     const float mean_radius = hole.radius;
     if (mean_radius > options.max_hole_radius) {
@@ -555,53 +624,65 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       ++diag.rejected_empty;
       continue;
     }
-    if (mean_normal.dot(hole.normal) < 0) hole.normal = -hole.normal;
-    const LoopOrder loop = order_boundary_loop(pts, boundary);
-    hole.closed = loop.closed;
-    // Area enclosed by the inner rim: the polygon through the point nearest the centre in each
-    // of 36 angular sectors (the loop itself zig-zags between the rim's rows).
-    {
-      constexpr int sectors = 36;
-      std::vector<int> inner(sectors, -1);
-      std::vector<float> inner_d(sectors, 0.0f);
-      for (std::size_t j = 0; j < boundary.size(); ++j) {
-        const Vec3f d = pts[boundary[j]] - fit.center;
-        const float a = std::atan2(d.dot(fit.v), d.dot(fit.u));
-        const int sct = std::clamp(
-            int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors), 0,
-            sectors - 1);
-        const float dn = d.norm();
-        if (inner[std::size_t(sct)] < 0 || dn < inner_d[std::size_t(sct)]) {
-          inner[std::size_t(sct)] = int(j);
-          inner_d[std::size_t(sct)] = dn;
-        }
-      }
-      std::vector<Vec3f> poly;
-      for (const int j : inner)
-        if (j >= 0) poly.push_back(pts[boundary[std::size_t(j)]] - fit.center);
-      Vec3f area = Vec3f::Zero();
-      for (std::size_t j = 0; j < poly.size(); ++j)
-        area += 0.5f * poly[j].cross(poly[(j + 1) % poly.size()]);
-      hole.area = area.norm();
-    }
-    hole.saddle_distance = saddle;
-    hole.confidence =
-        coverage * float(parallel / double(boundary.size())) * (two_sides ? 1.0f : 0.75f);
-    hole.boundary = boundary;  // working indices; mapped to the input's at the end
-    hole.loop_order = loop.order;
-    // The saddle, where the fronts stopped furthest from the samples, is the paper's centre of
-    // the hole; it is kept when it lies within the rim (always, for a disc-like hole).
-    if ((saddle_at - fit.center).norm() < 0.5f * mean_radius) hole.center = saddle_at;
-    // The radius is the gap's inner radius: the 10th percentile of the boundary's distances to
-    // the centre (the open-fan test also keeps a second row of points behind the rim).
-    {
-      std::vector<float> dists;
-      for (const Index p : boundary)
-        dists.push_back((pts[p] - hole.center).norm());
-      std::nth_element(dists.begin(), dists.begin() + long(dists.size() / 10), dists.end());
-      hole.radius = dists[dists.size() / 10];
-    }
+    finish_hole(hole, boundary, fit, coverage, saddle, saddle_at, two_sides);
     holes.push_back(std::move(hole));
+  }
+  // Rim curves (§5.4 first, then classified): every EMST curve of boundary points that no
+  // membrane hole claimed is a hole by itself when it goes around an empty centre and its points'
+  // open fans face that centre. This finds the holes whose membranes were rejected or merged
+  // into a border's (large irregular holes reaching beyond the band; an open scan's interior
+  // holes whose membranes join the border's), and it tells a hole from the border by the fans:
+  // a hole's rim faces inward, an open scan's outer border faces outward.
+  if (options.rim_curve_holes) {
+    std::vector<char> in_hole(n, 0);
+    for (const Hole& hole : holes)
+      for (const Index p : hole.boundary)
+        in_hole[p] = 1;
+    for (const auto& curve : separate_boundary_curves(pts, fan.boundary_points, r_curve)) {
+      if (curve.size() < options.min_hole_points) continue;
+      std::size_t claimed = 0;
+      for (const Index p : curve)
+        claimed += in_hole[p] ? 1 : 0;
+      if (2 * claimed >= curve.size()) continue;
+      std::vector<Index> boundary;
+      for (const Index p : curve)
+        if (!in_hole[p]) boundary.push_back(p);
+      if (boundary.size() < options.min_hole_points) continue;
+      const PlaneFit fit = fit_plane(pts, boundary);
+      double radius = 0;
+      double parallel = 0;
+      std::size_t inward = 0;
+      for (const Index p : boundary) {
+        const Vec3f to_center = fit.center - pts[p];
+        radius += to_center.norm();
+        parallel += std::abs(fan.normals[p].dot(fit.normal));
+        if (fan.gap_direction[p].dot(to_center) > 0) ++inward;
+      }
+      parallel /= double(boundary.size());
+      const float mean_radius = float(radius / double(boundary.size()));
+      if (!(mean_radius > 0) || mean_radius > options.max_hole_radius) continue;
+      if (double(inward) < options.min_inward_fraction * double(boundary.size())) continue;
+      // The rim of a gap in a sheet lies in the sheet: its tangent planes agree with the curve's
+      // plane. A ring of boundary points around a limb (or along a crease around a tube) has
+      // its tangent planes across the curve's plane.
+      if (parallel < options.min_rim_parallel) continue;
+      const float coverage = angular_coverage(pts, boundary, fit);
+      if (coverage < options.min_rim_coverage) continue;
+      const float centre_gap = std::sqrt(tree.nearest(fit.center).sq_distance);
+      if (centre_gap < options.min_curve_empty_ratio * mean_radius) continue;
+      Hole hole;
+      hole.center = fit.center;
+      hole.normal = fit.normal;
+      hole.radius = mean_radius;
+      // No saddle from the fronts: the centre's distance to the samples is the field's value.
+      finish_hole(hole, boundary, fit, coverage, centre_gap, fit.center, false);
+      for (const Index p : boundary) {
+        in_hole[p] = 1;
+        in_border[p] = 0;
+      }
+      holes.push_back(std::move(hole));
+      ++diag.curve_holes;
+    }
   }
   // The border's membranes need not reach every point of it: complete it with the whole §5.4
   // curves (EMST cut at r_curve) of the boundary points it touches, less the holes' points.

@@ -36,7 +36,7 @@ Vec3f pca_normal(const Vec3f& p, std::span<const Vec3f> nb) {
 }  // namespace
 
 float largest_angular_gap(const Vec3f& center, const Vec3f& normal,
-                          std::span<const Vec3f> neighbors) {
+                          std::span<const Vec3f> neighbors, Vec3f& bisector) {
   // Any orthonormal tangent basis will do: the gap does not depend on where angles start.
   const Vec3f helper = std::abs(normal.x()) < 0.9f ? Vec3f(1, 0, 0) : Vec3f(0, 1, 0);
   const Vec3f u = normal.cross(helper).normalized();
@@ -56,22 +56,55 @@ float largest_angular_gap(const Vec3f& center, const Vec3f& normal,
     a[m++] = std::atan2(y, x);
   }
   constexpr float two_pi = 2.0f * std::numbers::pi_v<float>;
+  bisector = u;
   if (m < 2) return two_pi;
   std::sort(a, a + m);
   float gap = a[0] + two_pi - a[m - 1];
+  float start = a[m - 1];
   for (std::size_t j = 1; j < m; ++j)
-    gap = std::max(gap, a[j] - a[j - 1]);
+    if (a[j] - a[j - 1] > gap) {
+      gap = a[j] - a[j - 1];
+      start = a[j - 1];
+    }
+  const float mid = start + 0.5f * gap;
+  bisector = std::cos(mid) * u + std::sin(mid) * v;
   return gap;
 }
 
-OpenFanResult open_fan_test(std::span<const Vec3f> points, const KnnGraph& graph,
-                            std::span<const Index> subset, const OpenFanOptions& options) {
+float largest_angular_gap(const Vec3f& center, const Vec3f& normal,
+                          std::span<const Vec3f> neighbors) {
+  Vec3f bisector;
+  return largest_angular_gap(center, normal, neighbors, bisector);
+}
+
+float projected_centroid_shift(const Vec3f& center, const Vec3f& normal,
+                               std::span<const Vec3f> neighbors) {
+  Vec3d sum = Vec3d::Zero();
+  double dist = 0;
+  const Vec3d n = normal.cast<double>();
+  for (const Vec3f& q : neighbors) {
+    Vec3d d = (q - center).cast<double>();
+    d -= d.dot(n) * n;
+    sum += d;
+    dist += d.norm();
+  }
+  if (!(dist > 0)) return 0.0f;
+  return float(sum.norm() / dist);
+}
+
+namespace {
+
+OpenFanResult open_fan_impl(std::span<const Vec3f> points, const KdTree* tree,
+                            const KnnGraph& graph, std::span<const Index> subset,
+                            const OpenFanOptions& options) {
   const std::size_t n = points.size();
   SCANMEND_CHECK(graph.k == 0 || graph.size() == n,
                  "open_fan_test: the kNN graph was not built over these points");
   OpenFanResult result;
   result.max_gap.assign(n, 0.0f);
+  result.centroid_shift.assign(n, 0.0f);
   result.normals.assign(n, Vec3f(0, 0, 1));
+  result.gap_direction.assign(n, Vec3f(1, 0, 0));
   result.boundary.assign(n, 0);
   const std::size_t k = std::min(options.k, graph.k);
   const float threshold = options.gap_angle_deg * std::numbers::pi_v<float> / 180.0f;
@@ -86,6 +119,7 @@ OpenFanResult open_fan_test(std::span<const Vec3f> points, const KnnGraph& graph
       const Index i = subset.empty() ? Index(t) : subset[std::size_t(t)];
       if (k == 0) {
         result.max_gap[i] = 2.0f * std::numbers::pi_v<float>;
+        result.centroid_shift[i] = 1.0f;
         result.boundary[i] = 1;
         continue;
       }
@@ -93,15 +127,40 @@ OpenFanResult open_fan_test(std::span<const Vec3f> points, const KnnGraph& graph
       for (std::size_t j = 0; j < k; ++j)
         nb[j] = points[ids[j]];
       const Vec3f normal = pca_normal(points[i], nb);
-      const float gap = largest_angular_gap(points[i], normal, nb);
+      Vec3f bisector;
+      const float gap = largest_angular_gap(points[i], normal, nb, bisector);
+      const float shift = projected_centroid_shift(points[i], normal, nb);
       result.normals[i] = normal;
       result.max_gap[i] = gap;
-      result.boundary[i] = gap > threshold ? 1 : 0;
+      result.centroid_shift[i] = shift;
+      result.gap_direction[i] = bisector;
+      bool open = gap > threshold && shift >= options.min_centroid_shift;
+      if (open && tree && options.probe_distance > 0) {
+        const Vec3f q = points[i] + options.probe_distance * bisector;
+        const float clear = options.probe_clearance * options.probe_distance;
+        open = tree->nearest(q).sq_distance >= clear * clear;
+      }
+      result.boundary[i] = open ? 1 : 0;
     }
   }
   for (std::size_t i = 0; i < n; ++i)
     if (result.boundary[i]) result.boundary_points.push_back(Index(i));
   return result;
+}
+
+}  // namespace
+
+OpenFanResult open_fan_test(std::span<const Vec3f> points, const KnnGraph& graph,
+                            std::span<const Index> subset, const OpenFanOptions& options) {
+  return open_fan_impl(points, nullptr, graph, subset, options);
+}
+
+OpenFanResult open_fan_test(std::span<const Vec3f> points, const KdTree& tree,
+                            const KnnGraph& graph, std::span<const Index> subset,
+                            const OpenFanOptions& options) {
+  SCANMEND_CHECK(tree.size() == points.size(),
+                 "open_fan_test: the tree does not index these points");
+  return open_fan_impl(points, &tree, graph, subset, options);
 }
 
 std::vector<Index> open_fan_boundary_points(std::span<const Vec3f> points, const KnnGraph& graph,

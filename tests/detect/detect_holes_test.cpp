@@ -1,13 +1,18 @@
 // Hole detection on synthetic surfaces with known holes (sphere, torus, bumpy height field),
 // with noise, on open patches, and on real scans when the data is present.
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include "scanmend/detect/detect_holes.h"
 #include "scanmend/io/ply.h"
+#include "scanmend/spatial/kd_tree.h"
 #include "support/data_path.h"
 #include "support/fixtures.h"
 
@@ -137,6 +142,26 @@ TEST(DetectHoles, HoleInABumpyPlane) {
   }
 }
 
+// The rim-curve pass (off by default) must tell the outer border, whose open fans face away
+// from its centre, from a hole, whose fans face inward, and must not find holes on a complete
+// surface or count a membrane hole twice.
+TEST(DetectHoles, RimCurvesTellTheBorderFromAHole) {
+  DetectOptions curves;
+  curves.rim_curve_holes = true;
+  EXPECT_TRUE(detect_holes(test::sample_sphere(6000), curves).holes.empty());
+  const PointCloud open = bumpy_plane(0.02f);
+  auto r = detect_holes(open, curves);
+  EXPECT_TRUE(r.holes.empty());
+  EXPECT_GT(r.border.size(), 200u);
+  PointCloud plane = bumpy_plane(0.02f);
+  const Vec3f c(0.8f, 0.8f, 0.05f * std::sin(3.2f) * std::cos(2.4f));
+  punch_ball_hole(plane, c, 0.2f);
+  r = detect_holes(plane, curves);
+  ASSERT_EQ(r.holes.size(), 1u);
+  EXPECT_EQ(match(r, c, 0.2f), 0);
+  EXPECT_GT(r.border.size(), 200u);
+}
+
 TEST(DetectHoles, SameResultWhateverTheThreadCount) {
   PointCloud sphere = test::sample_sphere(6000);
   punch_ball_hole(sphere, Vec3f(0, 0, 1), 0.3f);
@@ -168,6 +193,47 @@ TEST(DetectHoles, IndicesReferToTheInputEvenWithOutliers) {
     EXPECT_NEAR(sphere.positions[i].norm(), 1.0f, 0.05f);  // on the sphere, not an outlier
   }
   EXPECT_GE(r.diagnostics.outliers, 1u);
+}
+
+// bunny_scan's real holes are the loops of its mesh's boundary edges. Not all 5 are found yet
+// (detect_eval prints how many: 2 of 5, docs/detect.md); what is asserted is that what is found
+// is real: at least the two measured holes, each lying on the mesh's boundary, and no border.
+TEST(DetectHolesRealData, BunnyScanHolesLieOnItsMeshBoundary) {
+  SCANMEND_REQUIRE_DATA(path, "bunny_scan.ply");
+  const PointCloud cloud = read_ply(path).cloud;
+  ASSERT_FALSE(cloud.triangles.empty());
+  const auto r = detect_holes(cloud);
+  std::map<std::pair<Index, Index>, int> edges;
+  for (const auto& t : cloud.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const Index a = t[std::size_t(e)], b = t[std::size_t((e + 1) % 3)];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  std::vector<Vec3f> rim;
+  for (const auto& [e, count] : edges)
+    if (count == 1) {
+      rim.push_back(cloud.positions[e.first]);
+      rim.push_back(cloud.positions[e.second]);
+    }
+  ASSERT_FALSE(rim.empty());
+  const KdTree rim_tree(rim);
+  EXPECT_GE(r.holes.size(), 2u);
+  EXPECT_LE(r.holes.size(), 5u);
+  EXPECT_TRUE(r.border.empty());
+  for (const Hole& h : r.holes) {
+    std::size_t on = 0;
+    for (const Index i : h.boundary)
+      on += std::sqrt(rim_tree.nearest(cloud.positions[i]).sq_distance) <= 2.0f * r.mean_nn;
+    EXPECT_GE(double(on), 0.9 * double(h.boundary.size())) << "hole " << h.id;
+  }
+}
+
+TEST(DetectHolesRealData, ClosedModelsHaveNoHoles) {
+  for (const char* name : {"bunny_closed.ply", "rocker_arm.ply"}) {
+    SCANMEND_REQUIRE_DATA(path, name);
+    const auto r = detect_holes(read_ply(path).cloud);
+    EXPECT_EQ(r.holes.size(), 0u) << name;
+  }
 }
 
 }  // namespace

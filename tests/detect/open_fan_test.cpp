@@ -47,6 +47,88 @@ TEST(OpenFan, RimPointsOfADiscAreBoundaryInteriorPointsAreNot) {
   EXPECT_EQ(interior_hit, 0u);
 }
 
+// Anisotropic sampling (rows 10× further apart than the points along them, like scan lines or a
+// stretched mesh): each point's 16 neighbours lie almost on its own row, leaving two ~180° gaps.
+// The plain angle test flags the interior; the half-disc criterion keeps only the true border.
+TEST(OpenFan, AnisotropicRowsAreNotBoundaryButTheirEndsAre) {
+  std::vector<Vec3f> pts;
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 200; ++i)
+      pts.emplace_back(0.01f * float(i), 0.1f * float(j), 0.0f);
+  const KdTree tree(pts);
+  const KnnGraph graph = build_knn_graph(tree, 16);
+  OpenFanOptions plain;
+  plain.min_centroid_shift = 0.0f;
+  const OpenFanResult a = open_fan_test(pts, graph, {}, plain);
+  const OpenFanResult b = open_fan_test(pts, graph);
+  std::size_t interior = 0, plain_hit = 0, hit = 0, ends = 0, ends_hit = 0;
+  for (std::size_t t = 0; t < pts.size(); ++t) {
+    const int i = int(t % 200);
+    if (i >= 20 && i < 180) {
+      ++interior;
+      plain_hit += a.boundary[t];
+      hit += b.boundary[t];
+    } else if (i == 0 || i == 199) {
+      ++ends;
+      ends_hit += b.boundary[t];
+    }
+  }
+  EXPECT_GT(double(plain_hit) / double(interior), 0.9);  // the failure being fixed
+  EXPECT_EQ(hit, 0u);
+  EXPECT_EQ(ends_hit, ends);
+}
+
+// Uneven sampling: a plane sampled 3× more finely for x ≤ 0 than for x ≥ 0.03. Along the
+// interface each side's 16 neighbours lie on the fine side, leaving a half-turn gap with a
+// shifted centroid: the angle and half-disc criteria both fire. The empty-gap probe looks past
+// the neighbours (0.04 along the gap) and finds the coarse samples there; the patch's true
+// outer edges stay boundary points.
+TEST(OpenFan, EmptyGapProbeIgnoresDensityStepsKeepsTrueEdges) {
+  std::vector<Vec3f> pts;
+  for (int j = 0; j <= 100; ++j)
+    for (int i = 0; i <= 50; ++i)
+      pts.emplace_back(-0.5f + 0.01f * float(i), -0.5f + 0.01f * float(j), 0.0f);
+  for (int j = 0; j <= 33; ++j)
+    for (int i = 0; i <= 15; ++i)
+      pts.emplace_back(0.03f + 0.03f * float(i), -0.495f + 0.03f * float(j), 0.0f);
+  const KdTree tree(pts);
+  const KnnGraph graph = build_knn_graph(tree, 16);
+  OpenFanOptions probe;
+  probe.probe_distance = 0.04f;
+  const OpenFanResult a = open_fan_test(pts, graph);  // no tree: no probe
+  const OpenFanResult b = open_fan_test(pts, tree, graph, {}, probe);
+  std::size_t step_plain = 0, step_probe = 0, edges = 0, edges_hit = 0;
+  for (std::size_t t = 0; t < pts.size(); ++t) {
+    const Vec3f& p = pts[t];
+    if (std::abs(p.y()) > 0.4f) continue;  // away from the top and bottom edges
+    if (std::abs(p.x()) < 0.05f) {
+      step_plain += a.boundary[t];
+      step_probe += b.boundary[t];
+    } else if (p.x() < -0.495f || p.x() > 0.475f) {
+      ++edges;
+      edges_hit += b.boundary[t];
+    }
+  }
+  EXPECT_GT(step_plain, 40u);  // the failure being fixed
+  EXPECT_EQ(step_probe, 0u);
+  EXPECT_GT(edges, 100u);
+  EXPECT_EQ(edges_hit, edges);
+}
+
+TEST(OpenFan, CentroidShiftOfAHalfDiscIsLargeOfAFullDiscNone) {
+  std::vector<Vec3f> full, half;
+  for (int j = -10; j <= 10; ++j)
+    for (int i = -10; i <= 10; ++i) {
+      const Vec3f p(0.1f * float(i), 0.1f * float(j), 0.0f);
+      if (p.norm() > 1.0f || (i == 0 && j == 0)) continue;
+      full.push_back(p);
+      if (i >= 0) half.push_back(p);
+    }
+  const Vec3f o = Vec3f::Zero(), z = Vec3f::UnitZ();
+  EXPECT_NEAR(projected_centroid_shift(o, z, full), 0.0f, 1e-5f);
+  EXPECT_NEAR(projected_centroid_shift(o, z, half), 0.64f, 0.08f);  // 4/(3π) ÷ 2/3
+}
+
 TEST(OpenFan, SubsetTestsOnlyTheGivenPoints) {
   const auto pts = flat_disc();
   const KdTree tree(pts);

@@ -30,6 +30,15 @@ struct DetectOptions {
   /// Open-fan threshold (degrees): a point whose widest empty angular sector on its tangent
   /// plane exceeds it is a boundary point.
   float fan_angle_deg = 110.0f;
+  /// Half-disc criterion of the boundary test (OpenFanOptions::min_centroid_shift): the
+  /// centroid of a boundary point's projected neighbours must be shifted by at least this
+  /// fraction of their mean distance. 0: the plain open-fan test.
+  float fan_centroid_shift = 0.25f;
+  /// Empty-gap probe of the boundary test (OpenFanOptions::probe_distance), in spacings; 0
+  /// disables it. 3 spacings with clearance 0.6 measured best (docs/detect.md): 2 / 0.8 flags
+  /// fewer points but loses the noisy rims of small holes.
+  float fan_probe_spacings = 3.0f;
+  float fan_probe_clearance = 0.6f;  ///< OpenFanOptions::probe_clearance
   /// Holes wider than this radius (world units) are not looked for; the grid's band around the
   /// surface is sized from it (inf: the band is max_band_cells wide).
   float max_hole_radius = std::numeric_limits<float>::infinity();
@@ -60,6 +69,19 @@ struct DetectOptions {
   /// of an open sheet). A membrane with the same front on both sides spans no gap of the sheet:
   /// it runs out into the air from a crease or a thin tip.
   bool require_two_sides = false;
+  /// Classify the §5.4 boundary curves no membrane hole claimed (docs/detect.md, "Rim curves"):
+  /// a curve is a hole when its rim coverage, empty centre, in-plane tangents and inward-facing
+  /// fans say so. Off by default: measured, it finds one more real hole of bunny_scan (3 of 5)
+  /// but also the vertex-free bottom cap of bunny_closed and false holes on the punched bunny.
+  bool rim_curve_holes = false;
+  /// A rim curve is a hole only when at least this fraction of its points have their widest
+  /// open-fan gap facing the curve's centre (an outer border's gaps face away from it).
+  float min_inward_fraction = 0.65f;
+  /// A rim curve is a hole only when its points' tangent planes agree with the curve's plane:
+  /// mean |point normal · curve normal| at least this.
+  float min_rim_parallel = 0.7f;
+  /// min_empty_ratio for rim curves (irregular holes: the centroid may come near the rim).
+  float min_curve_empty_ratio = 0.2f;
   /// Report the outer border of open scans as a hole too (it is always in `border`).
   bool include_border = false;
   /// Statistical outlier removal (k = 16, 3 σ) before anything else; removed points are never
@@ -106,6 +128,7 @@ struct DetectDiagnostics {
   std::size_t rejected_one_sided = 0;  ///< gaps with the same front on both sides
   std::size_t rejected_empty = 0;      ///< gaps with samples near their centre
   std::size_t border_membranes = 0;    ///< gaps running out to the far space (borders)
+  std::size_t curve_holes = 0;         ///< holes found as rim curves, not by a membrane
   std::size_t oriented_by_labels = 0;  ///< normals oriented directly by inside/outside labels
   double seconds_spacing = 0, seconds_boundary = 0, seconds_field = 0, seconds_flood = 0,
          seconds_holes = 0, seconds_total = 0;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "scanmend/core/types.h"
+#include "scanmend/spatial/kd_tree.h"
 #include "scanmend/spatial/knn_graph.h"
 
 namespace scanmend {
@@ -20,13 +21,32 @@ struct OpenFanOptions {
   /// A point is a boundary point when its largest angular gap exceeds this (degrees). Interior
   /// points of a uniform sampling have gaps near 60°, rim points near 180°.
   float gap_angle_deg = 110.0f;
+  /// Half-disc criterion (Bendels et al. 2006): a boundary point must also have the centroid
+  /// of its projected neighbours shifted away from it by at least this fraction of their mean
+  /// projected distance (half disc: 4/(3π) ÷ 2/3 ≈ 0.64; full disc: ≈ 0). It rejects the false
+  /// gaps of anisotropic and uneven sampling (neighbours all in one scan line or one mesh row
+  /// leave two wide gaps but a centred centroid). 0 disables it (the plain angle test).
+  float min_centroid_shift = 0.25f;
+  /// Empty-gap probe (used by the overload taking a KdTree): the point q at this distance from
+  /// the point along the bisector of its widest gap must be at least `probe_clearance` × this
+  /// distance from every sample, i.e. the gap must be empty at the scale of the sampling and
+  /// not only among the k neighbours. Uneven and anisotropic mesh sampling (a dense row next to
+  /// sparse ones) leaves wide gaps among the k nearest neighbours while the next samples lie
+  /// just beyond them. World units; 0 disables the probe. detect_holes sets 3 × its spacing.
+  float probe_distance = 0.0f;
+  float probe_clearance = 0.6f;  ///< see probe_distance
 };
 
 /// Per-point result of the test.
 struct OpenFanResult {
   std::vector<float> max_gap;  ///< #P largest angular gap (radians, 0..2π) of each tested point
+  /// #P centroid shift of each tested point's projected neighbours ÷ their mean projected
+  /// distance (0..1)
+  std::vector<float> centroid_shift;
   std::vector<Vec3f> normals;  ///< #P unoriented PCA tangent-plane normals (unit)
-  std::vector<char> boundary;  ///< #P 1 when the point is a boundary point, else 0
+  /// #P unit tangent direction halving each tested point's widest gap (towards the open side)
+  std::vector<Vec3f> gap_direction;
+  std::vector<char> boundary;          ///< #P 1 when the point is a boundary point, else 0
   std::vector<Index> boundary_points;  ///< the boundary points, increasing
 };
 
@@ -38,11 +58,27 @@ struct OpenFanResult {
 OpenFanResult open_fan_test(std::span<const Vec3f> points, const KnnGraph& graph,
                             std::span<const Index> subset = {}, const OpenFanOptions& options = {});
 
+/// The same with the empty-gap probe of `options.probe_distance`; `tree` indexes `points`.
+OpenFanResult open_fan_test(std::span<const Vec3f> points, const KdTree& tree,
+                            const KnnGraph& graph, std::span<const Index> subset = {},
+                            const OpenFanOptions& options = {});
+
 /// The boundary points among `subset` (all points when empty), increasing: the short form used
 /// by the filler on a selected patch (§5.4).
 std::vector<Index> open_fan_boundary_points(std::span<const Vec3f> points, const KnnGraph& graph,
                                             std::span<const Index> subset = {},
                                             const OpenFanOptions& options = {});
+
+/// The distance from `center` to the centroid of `neighbors` projected onto the plane through
+/// `center` with unit normal `normal`, divided by their mean projected distance to `center`
+/// (0 when they all project onto the centre).
+float projected_centroid_shift(const Vec3f& center, const Vec3f& normal,
+                               std::span<const Vec3f> neighbors);
+
+/// The largest angular gap as `largest_angular_gap` returns it, and in `bisector` the unit
+/// tangent direction halving that gap (any tangent direction when the gap is the full turn).
+float largest_angular_gap(const Vec3f& center, const Vec3f& normal,
+                          std::span<const Vec3f> neighbors, Vec3f& bisector);
 
 /// The largest angular gap (radians) of `neighbors` around `center` projected onto the plane
 /// through `center` with unit normal `normal`. Neighbours at the centre's position are ignored;
