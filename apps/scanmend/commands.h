@@ -16,5 +16,7 @@ Handler add_convert_command(CLI::App& app, Session& session);
 Handler add_normals_command(CLI::App& app, Session& session);
 Handler add_detect_command(CLI::App& app, Session& session);
 Handler add_render_command(CLI::App& app, Session& session);
+Handler add_fill_command(CLI::App& app, Session& session);
+Handler add_candidates_command(CLI::App& app, Session& session);
 
 }  // namespace scanmend::cli

@@ -26,6 +26,8 @@ int run(int argc, char** argv) {
   add(add_normals_command(app, session));
   add(add_detect_command(app, session));
   add(add_render_command(app, session));
+  add(add_fill_command(app, session));
+  add(add_candidates_command(app, session));
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,1 @@
+scanmend_add_benchmark(fill_pipeline_bench SOURCES fill/pipeline_bench.cpp DEPENDS scanmend_fill)

@@ -1,0 +1,112 @@
+#pragma once
+// The hole-filling pipeline (paper §5–6): for each detected hole, the most similar patch of the
+// model itself is copied onto it (rank_candidates, candidate_transform), refined by ICP on the
+// rim band (§6.1), warped by a Dirichlet Laplace solve so that it meets the rim (§6.2–6.3), and
+// resampled at the rim's density. Colour comes from the best colour candidate, aligned by
+// coloured ICP (Eq. 12) and corrected by the same Laplace solve. When no candidate is similar
+// enough, or on request, a smooth fill (thin-plate spline height, harmonic colour) is used.
+// See docs/fill.md for the method, its departures from the paper and its measurements.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "scanmend/align/icp.h"
+#include "scanmend/core/point_cloud.h"
+#include "scanmend/core/progress.h"
+#include "scanmend/detect/detect_holes.h"
+#include "scanmend/select/rank_candidates.h"
+
+namespace scanmend {
+
+enum class FillMethod {
+  Context,  ///< copy, align, warp a similar patch (§6); smooth fallback when none is similar
+  Smooth,   ///< thin-plate spline height and harmonic colour only
+};
+
+/// "context" or "smooth".
+const char* fill_method_name(FillMethod method);
+
+struct FillOptions {
+  FillMethod method = FillMethod::Context;
+  /// Ids of the holes to fill (HoleDetectionResult::holes[i].id); empty fills all.
+  std::vector<int> ids;
+  CandidateOptions candidates;  ///< patch selection (its `progress` is ignored)
+  /// ICP of the copied rim band onto the hole's rim band. max_correspondence_distance = inf
+  /// means "pick from the hole": max(2 spacings, hole radius / 4).
+  IcpOptions icp{.max_correspondence_distance = std::numeric_limits<float>::infinity(),
+                 .trim_fraction = 0.9f,
+                 .metric = IcpMetric::PointToPlane,
+                 .convergence = {}};
+  /// Below this candidate score (CandidateRanking's 1 / (1 + dense distance)) the context
+  /// method falls back to the smooth fill for that hole.
+  float min_similarity = 0.0f;
+  /// Width of the rim band (ICP and Dirichlet band) in spacings; at least band_radius_fraction ×
+  /// hole radius, and never beyond the candidate's context disc.
+  float band_spacings = 3.0f;
+  float band_radius_fraction = 0.5f;
+  /// New samples closer than this (× the rim's nearest-neighbour spacing) to an existing point
+  /// are dropped: nothing is stacked on the scan.
+  float min_existing_distance = 0.6f;
+  /// Copied points within this (× spacing) of an existing point are rim band, not fill.
+  float overlap_distance = 0.7f;
+  /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
+  std::size_t max_spline_points = 400;
+  ProgressCallback progress;  ///< stage "fill", one step per hole
+};
+
+/// The source patch used for one channel of one hole.
+struct ChosenPatch {
+  bool used = false;
+  Candidate candidate;  ///< centre, rotation, mirror, similarity
+  /// Registration of the copied rim band onto the hole's band (ICP for geometry, coloured ICP
+  /// for colour).
+  double fitness = 0, rmse = 0, color_rmse = 0;
+  int iterations = 0;
+};
+
+/// What happened at one hole.
+struct HoleFillReport {
+  int hole_id = 0;
+  FillMethod method = FillMethod::Context;  ///< the method that filled it
+  std::string reason;                       ///< why that method
+  ChosenPatch geometry, color;
+  std::vector<Candidate> top_geometry, top_color;  ///< the ranked candidates, best first
+  int cg_iterations = 0, color_cg_iterations = 0;  ///< Laplace solves (warp or harmonic colour)
+  double cg_residual = 0, color_cg_residual = 0;
+  std::size_t band_points = 0;        ///< existing points of the hole's rim band
+  std::size_t copied_points = 0;      ///< copied points in the warp (band + interior)
+  std::size_t uncovered_samples = 0;  ///< samples the copy did not reach (smooth surface there)
+  std::size_t points_added = 0;
+  float sample_spacing = 0;  ///< rim nearest-neighbour spacing used for the new samples
+  double seconds = 0;
+};
+
+struct FillResult {
+  /// The new points only, with unit normals, and colours when the input has colours.
+  PointCloud added;
+  std::vector<int> added_hole_id;  ///< #added: the hole each new point fills
+  std::vector<HoleFillReport> holes;
+  double seconds = 0;
+};
+
+/// Fills the holes of `cloud`.
+/// @param[in] cloud  #P points; normals (used when present) and colours optional
+/// @param[in] holes  the detection result for this cloud (holes_from_json results work too:
+///                   missing oriented normals are estimated)
+/// Holes are filled independently from the input (never from each other's new points), in the
+/// order of `holes.holes`. Deterministic whatever the thread count.
+FillResult fill_holes(const PointCloud& cloud, const HoleDetectionResult& holes,
+                      const FillOptions& options = {});
+
+/// The repaired cloud: `input` unchanged and in order, then `fill.added`, with an Int32 field
+/// `hole_id` (−1 for input points). New points keep their normals (input points without normals
+/// get zero normals); colours are kept when the input has them.
+PointCloud filled_cloud(const PointCloud& input, const FillResult& fill);
+
+/// The candidate ranking of one hole, as fill_holes sees it (for `scanmend candidates`).
+/// Throws PreconditionError when no hole has id `hole_id`.
+CandidateRanking rank_hole_candidates(const PointCloud& cloud, const HoleDetectionResult& holes,
+                                      int hole_id, const CandidateOptions& options = {});
+
+}  // namespace scanmend

@@ -1,0 +1,5 @@
+# The hole-filling pipeline (issue 4): detection, selection, alignment and the Laplace warp.
+set(SCANMEND_FILL_PIPELINE_SOURCES
+  fill/fill_holes.cpp fill/smooth_fill.cpp fill/resample.cpp fill/fill_report_json.cpp)
+set(SCANMEND_FILL_PIPELINE_DEPENDS
+  scanmend_detect scanmend_select scanmend_align scanmend_geometry nlohmann_json::nlohmann_json)
