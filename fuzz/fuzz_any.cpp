@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "scanmend/core/error.h"
+#include "check_reader.h"
 #include "scanmend/io/read_point_cloud.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -19,20 +19,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string name = kNames[data[0] % (sizeof kNames / sizeof kNames[0])];
   ++data;
   --size;
-  scanmend::ReadOptions options;
-  options.max_points = 1'000'000;  // keeps allocations bounded for the fuzzer's memory limit
-  try {
-    const scanmend::ReadResult r =
-        scanmend::read_point_cloud_from_memory({data, size}, name, options);
-    r.cloud.validate();
-    if (r.cloud.empty()) __builtin_trap();
-    for (const auto& p : r.cloud.positions)
-      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) __builtin_trap();
-  } catch (const scanmend::InputError& e) {
-    const std::string message = e.what();
-    if (message.rfind(name + ": ", 0) != 0 || message.size() <= name.size() + 2 ||
-        message.find('\n') != std::string::npos)
-      __builtin_trap();
-  }
-  return 0;
+  return scanmend::fuzz::check_reader(scanmend::read_point_cloud_from_memory, {data, size}, name);
 }

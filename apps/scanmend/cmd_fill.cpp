@@ -43,20 +43,7 @@ int run_fill(FillArgs& args, Session& session) {
   ReadResult read = session.read_input(args.input);
   const PointCloud& cloud = read.cloud;
 
-  HoleDetectionResult holes;
-  if (args.holes.empty()) {
-    session.begin_stage("detect");
-    DetectOptions d;
-    d.progress = session.progress();
-    holes = detect_holes(cloud, d);
-  } else {
-    session.begin_stage("read holes");
-    std::ifstream in(args.holes, std::ios::binary);
-    if (!in) throw InputError(args.holes + ": cannot open holes file");
-    std::stringstream text;
-    text << in.rdbuf();
-    holes = holes_from_json(text.str(), cloud, args.holes);
-  }
+  HoleDetectionResult holes = session.holes_for(cloud, args.holes);
   args.options.method = args.method == "smooth" ? FillMethod::Smooth : FillMethod::Context;
   args.options.ids = parse_ids(args.ids);
   for (int id : args.options.ids) {

@@ -42,14 +42,6 @@ std::array<float, N> parse_floats(const std::string& text, char sep, const char*
   return out;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 int run_render(const RenderArgs& args, Session& session) {
   RenderOptions ro;
   const auto wh = parse_floats<2>(args.size, 'x', "--size");
@@ -77,8 +69,7 @@ int run_render(const RenderArgs& args, Session& session) {
 
   const ReadResult read = session.read_input(args.input);
   if (!args.holes.empty()) {
-    const HoleDetectionResult holes =
-        holes_from_json(read_text(args.holes), read.cloud, args.holes);
+    const HoleDetectionResult holes = session.holes_for(read.cloud, args.holes);
     for (const Hole& h : holes.holes) {
       Highlight hl;
       hl.indices = h.boundary;

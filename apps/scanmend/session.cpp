@@ -1,13 +1,17 @@
 #include "session.h"
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <omp.h>
 #include <sys/resource.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "scanmend/core/error.h"
+#include "scanmend/detect/holes_json.h"
 #include "scanmend/io/atomic_file.h"
 #include "scanmend/io/read_point_cloud.h"
 #include "terminal_progress.h"
@@ -74,6 +78,25 @@ ReadResult Session::read_input(const std::filesystem::path& path) {
     info(path.string() + ": merged " + std::to_string(result.diagnostics.merged_duplicates) +
          " duplicate points");
   return result;
+}
+
+HoleDetectionResult Session::holes_for(const PointCloud& cloud, const std::string& holes_path) {
+  if (holes_path.empty()) {
+    begin_stage("detect");
+    DetectOptions options;
+    options.progress = progress_;
+    HoleDetectionResult holes = detect_holes(cloud, options);
+    end_stage();
+    return holes;
+  }
+  begin_stage("read holes");
+  std::ifstream in(holes_path, std::ios::binary);
+  if (!in) throw InputError(holes_path + ": cannot open holes file");
+  std::stringstream text;
+  text << in.rdbuf();
+  HoleDetectionResult holes = holes_from_json(text.str(), cloud, holes_path);
+  end_stage();
+  return holes;
 }
 
 double peak_rss_mb() {

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "scanmend/core/progress.h"
+#include "scanmend/detect/detect_holes.h"
 #include "scanmend/io/read_options.h"
 
 namespace scanmend::cli {
@@ -47,6 +48,10 @@ class Session {
 
   /// Reads INPUT with the global reader options, timed as stage "read"; prints its warnings.
   ReadResult read_input(const std::filesystem::path& path);
+
+  /// The holes of `cloud`: read from `holes_path` (holes.json written for the same input) when it
+  /// is not empty, else detected with default options; timed as "read holes" or "detect".
+  HoleDetectionResult holes_for(const PointCloud& cloud, const std::string& holes_path);
 
   /// Writes the --stats file if one was asked for (stage timings, total, peak RSS).
   void write_stats() const;

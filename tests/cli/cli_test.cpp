@@ -56,7 +56,7 @@ TEST(Cli, VersionAndHelp) {
   const CliRun v = run_cli("--version", dir);
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.out.find("scanmend "), std::string::npos);
-  for (const char* cmd : {"info", "convert", "normals", "detect", "render"}) {
+  for (const char* cmd : {"info", "convert", "normals", "detect", "render", "fill", "candidates"}) {
     const CliRun h = run_cli(std::string(cmd) + " --help", dir);
     EXPECT_EQ(h.code, 0) << cmd;
     EXPECT_NE(h.out.find("Usage"), std::string::npos) << cmd;
@@ -118,8 +118,8 @@ TEST(Cli, NormalsConvertAndStatsWriteOutputsQuietly) {
   const auto dir = test::temp_dir("cli");
   const fs::path out = dir / "n.ply", stats = dir / "stats.json", ascii = dir / "a.ply";
   const CliRun r = run_cli("normals " + sample() + " -o '" + out.string() + "' --quiet --stats '" +
-                            stats.string() + "' --threads 1",
-                        dir);
+                               stats.string() + "' --threads 1",
+                           dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet and no TTY: nothing on stderr, got: " << r.err;
   const PointCloud n = read_ply(out).cloud;
@@ -175,8 +175,8 @@ TEST(Cli, DetectWritesHolesJsonAndRenderAPicture) {
   }
   EXPECT_EQ(read_ply(marked).cloud.size(), 4299u);
   const CliRun r = run_cli("render " + sample() + " -o '" + png.string() +
-                            "' --size 160x120 --holes '" + holes.string() + "' -q",
-                        dir);
+                               "' --size 160x120 --holes '" + holes.string() + "' -q",
+                           dir);
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(png, std::ios::binary);
   std::array<char, 8> magic{};
