@@ -31,6 +31,7 @@ class Source:
         self.diag = float(np.linalg.norm(xyz.max(0) - xyz.min(0)))
         self.loops = meshutil.boundary_loops(self.n, faces)
         self.graph = meshutil.vertex_graph(self.n, faces)
+        self.edge_index = meshutil.EdgeIndex(self.n, faces)
         self.vn = meshutil.vertex_normals(xyz, faces)
         self.kd = cKDTree(xyz)
         bverts = np.concatenate(self.loops) if self.loops else np.zeros(0, np.int64)
@@ -91,7 +92,6 @@ def punch_holes(src, n_holes, seed, rmin=0.02, rmax=0.07, margin=0.03, tries=300
     least margin x diagonal away from the surface's own boundary."""
     rng = np.random.default_rng(seed)
     holes, taken = [], np.zeros(src.n, bool)
-    n_loops = len(src.loops)
     for _ in range(tries):
         if len(holes) == n_holes:
             break
@@ -102,7 +102,7 @@ def punch_holes(src, n_holes, seed, rmin=0.02, rmax=0.07, margin=0.03, tries=300
             continue
         if src.bkd is not None and src.bkd.query(src.xyz[c])[0] < r + margin * src.diag:
             continue
-        removed = meshutil.try_ball_hole(src.xyz, src.faces, src.graph, n_loops, c, r, src.kd)
+        removed = meshutil.try_ball_hole(src.xyz, src.edge_index, src.graph, c, r, src.kd)
         if removed is None or taken[removed].any():
             continue
         taken[removed] = True
@@ -129,7 +129,7 @@ def _holes_json(n, s, holes, border=()):
 
 
 def build_fill_case(out, src, name, seed, n_holes=4, noise=0.0, kind="geometry", rmin=0.02,
-                    rmax=0.07, orient="tangent", margin=0.03):
+                    rmax=0.07, orient="mesh", margin=0.03):
     """Punched-hole case: input = kept vertices (file order), optionally noised by
     N(0, (noise x s)^2) per coordinate; truth = removed vertices and the clean mesh."""
     os.makedirs(out, exist_ok=True)
@@ -159,6 +159,8 @@ def build_fill_case(out, src, name, seed, n_holes=4, noise=0.0, kind="geometry",
     # CGAL peer: the (clean or noised) mesh with the holes removed, unreferenced vertices kept.
     _write_off(os.path.join(out, "mesh_holed.off"), x_in, new_index[kept_faces])
     rem = np.flatnonzero(mask)
+    # The true normals of the kept points: the Poisson peer's oracle orientation.
+    np.save(os.path.join(out, "mesh_normals.npy"), src.vn[kept].astype(np.float32))
     np.savez_compressed(
         os.path.join(out, "truth.npz"), removed_xyz=src.xyz[rem], removed_xyz_noisy=noisy[rem],
         removed_hole=hole_of[rem],

@@ -48,7 +48,60 @@ def vertex_normals(xyz, faces):
     return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-30)
 
 
-def try_ball_hole(xyz, faces, graph, n_loops_before, centre_idx, radius, kd, min_removed=20):
+class EdgeIndex:
+    """The mesh's undirected edges, the faces using each, and its boundary loops, built once so
+    that the boundary loops left by removing a few vertices are counted locally: only edges of
+    removed faces change their face count, and only loops touching them can change."""
+
+    def __init__(self, n, faces):
+        self.n, self.faces = n, faces
+        e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), 1)
+        self.edges, inv, self.count = np.unique(e, axis=0, return_inverse=True,
+                                                return_counts=True)
+        self.face_edges = inv.reshape(3, len(faces)).T  # (F, 3) edge ids
+        f = len(faces)
+        self.vertex_faces = sparse.csr_matrix(
+            (np.ones(3 * f, np.int8), (faces.T.ravel(), np.tile(np.arange(f), 3))),
+            shape=(n, f))
+        be = np.flatnonzero(self.count == 1)
+        self.loop_of_vertex = np.full(n, -1)
+        if len(be):
+            g = sparse.coo_matrix((np.ones(len(be)), tuple(self.edges[be].T)), shape=(n, n))
+            _, lab = csgraph.connected_components(g, directed=False)
+            bv = np.unique(self.edges[be])
+            self.loop_of_vertex[bv] = lab[bv]
+        self.boundary = self.count == 1
+
+    def loops_added(self, removed):
+        """Boundary loops after removing `removed` (vertex ids) minus before."""
+        rf = np.unique(self.vertex_faces[removed].indices)
+        fe = self.face_edges[rf].ravel()
+        eids, dec = np.unique(fe, return_counts=True)
+        left = self.count[eids] - dec
+        new_b = eids[left == 1]
+        gone = eids[left == 0]
+        touched = np.unique(self.edges[np.concatenate([new_b, gone])])
+        loops = np.unique(self.loop_of_vertex[touched])
+        loops = loops[loops >= 0]
+        # Edges of the touched original loops that survive, plus the new boundary edges.
+        if len(loops):
+            lv = np.isin(self.loop_of_vertex, loops)
+            old = np.flatnonzero(self.boundary & lv[self.edges[:, 0]])
+            old = np.setdiff1d(old, eids)
+            sub = np.concatenate([new_b, old])
+        else:
+            sub = new_b
+        if len(sub) == 0:
+            return -len(loops)
+        verts, local = np.unique(self.edges[sub], return_inverse=True)
+        local = local.reshape(-1, 2)
+        g = sparse.coo_matrix((np.ones(len(sub)), (local[:, 0], local[:, 1])),
+                              shape=(len(verts), len(verts)))
+        ncomp, _ = csgraph.connected_components(g, directed=False)
+        return ncomp - len(loops)
+
+
+def try_ball_hole(xyz, edge_index, graph, centre_idx, radius, kd, min_removed=20):
     """Removes the vertices within `radius` of vertex `centre_idx`. Returns the removed
     vertex indices if the hole is disc-like (removed vertices are one connected piece of the
     mesh and removing them adds exactly one boundary loop), else None."""
@@ -59,10 +112,7 @@ def try_ball_hole(xyz, faces, graph, n_loops_before, centre_idx, radius, kd, min
     ncomp, _ = csgraph.connected_components(sub, directed=False)
     if ncomp != 1:
         return None
-    mask = np.zeros(len(xyz), bool)
-    mask[removed] = True
-    kept_faces = faces[~mask[faces].any(1)]
-    if len(boundary_loops(len(xyz), kept_faces)) - n_loops_before != 1:
+    if edge_index.loops_added(removed) != 1:
         return None
     return removed
 

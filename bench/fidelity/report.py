@@ -68,25 +68,35 @@ def fill_summary(doc):
         out.append("| method | ok | " + " | ".join(c[1] for c in FILL_COLS) +
                    " | wall s | peak MB |")
         out.append("|---" * (len(FILL_COLS) + 4) + "|")
-        for m in FILL_METHODS:
-            mr = [r for r in rows if r["method"] == m]
-            if not mr:
-                continue
-            ok = [r for r in mr if r["run"]["status"] == "ok" and all_row(r)]
-            cells = []
-            for key, _ in FILL_COLS:
-                vals = [all_row(r).get(key) for r in ok]
-                vals = [v for v in vals if v is not None and np.isfinite(v)]
-                v = float(np.mean(vals)) if vals else None
-                cells.append(pct(v) if key == "coverage_miss" else f(v))
-            walls = [r["run"]["wall_s"] for r in ok if r["run"].get("wall_s")]
+        for m, mr, ok, cells in method_means(rows, FILL_COLS):
             mems = [r["run"]["peak_mb"] for r in ok if r["run"].get("peak_mb")]
             fails = sorted({r["run"]["status"] for r in mr if r["run"]["status"] != "ok"})
             okcell = f"{len(ok)}/{len(mr)}" + (f" ({'; '.join(fails)})" if fails else "")
             out.append(f"| {m} | {okcell} | " + " | ".join(cells) +
-                       f" | {f(np.mean(walls)) if walls else '–'} | "
-                       f"{f(np.mean(mems)) if mems else '–'} |")
+                       f" | {mean_wall(ok)} | {f(np.mean(mems)) if mems else '–'} |")
     return out
+
+
+def method_means(rows, cols):
+    """Per fill method present in `rows`: (method, its rows, its successful rows, the mean of
+    each column over the successful rows, formatted)."""
+    for m in FILL_METHODS:
+        mr = [r for r in rows if r["method"] == m]
+        if not mr:
+            continue
+        ok = [r for r in mr if r["run"]["status"] == "ok" and all_row(r)]
+        cells = []
+        for key, _ in cols:
+            vals = [all_row(r).get(key) for r in ok]
+            vals = [v for v in vals if v is not None and np.isfinite(v)]
+            v = float(np.mean(vals)) if vals else None
+            cells.append(pct(v) if key == "coverage_miss" else f(v))
+        yield m, mr, ok, cells
+
+
+def mean_wall(rows):
+    walls = [r["run"]["wall_s"] for r in rows if r["run"].get("wall_s")]
+    return f(np.mean(walls)) if walls else "–"
 
 
 def det_summary(doc):
@@ -293,3 +303,74 @@ def write(doc, out_dir):
     with open(os.path.join(out_dir, "summary.json"), "w") as fh:
         json.dump(doc, fh, indent=1, default=lambda o: o.tolist() if hasattr(o, "tolist")
                   else str(o))
+
+
+README_BEGIN = "<!-- bench:summary:begin (written by scripts/bench; do not edit) -->"
+README_END = "<!-- bench:summary:end -->"
+README_COLS = [("dist_mean", "dist/s"), ("coverage_miss", "uncovered"), ("color_de", "ΔE"),
+               ("seam_pos", "seam pos/s")]
+
+
+def readme_summary(doc, rel):
+    """The README's block: the fill summary (scanmend against its peers, mean over cases),
+    the detection summary, the scaling exponents and the before/after picture; `rel` is the
+    results folder relative to the README."""
+    L = [README_BEGIN, "",
+         f"Benchmark run {doc['generated']} ({doc['mode']}, {doc['total_seconds']:.0f} s end to "
+         f"end, load average at start {doc['machine']['loadavg_start'][0]:.1f}); full tables "
+         f"in [{rel}/report.md]({rel}/report.md).", "",
+         "| cases | method | ok | " + " | ".join(c[1] for c in README_COLS) + " | wall s |",
+         "|---" * (len(README_COLS) + 4) + "|"]
+    for g, title in GROUPS:
+        rows = [r for r in doc["fill"] if r["kind"] == g]
+        for m, mr, ok, cells in method_means(rows, README_COLS):
+            L.append(f"| {title} | {m} | {len(ok)}/{len(mr)} | " + " | ".join(cells) +
+                     f" | {mean_wall(ok)} |")
+    L += ["", "Detection (hole recall / precision, mean over cases):", ""]
+    L += ["| cases | scanmend | Open3D boundary points |", "|---|---|---|"]
+    for g, title in DET_GROUPS:
+        cell = {}
+        for m in ("scanmend", "open3d_boundary"):
+            ok = [r for r in doc["detect"] if r["kind"] == g and r["method"] == m
+                  and "metrics" in r]
+            if not ok:
+                cell[m] = "–"
+                continue
+            rec = [r["metrics"].get("recall") for r in ok if r["metrics"].get("recall") is not None]
+            pre = [r["metrics"].get("precision") for r in ok
+                   if r["metrics"].get("precision") is not None]
+            fp = sum(r["metrics"]["false_positives"] for r in ok)
+            cell[m] = (f"{f(float(np.mean(rec))) if rec else '–'} / "
+                       f"{f(float(np.mean(pre))) if pre else '–'} ({fp} false)")
+        if any(v != "–" for v in cell.values()):
+            L.append(f"| {title} | {cell['scanmend']} | {cell['open3d_boundary']} |")
+    sc = doc.get("scaling")
+    if sc and sc.get("exponents"):
+        L += ["", "Scaling on the resampled dragon (" +
+              ", ".join(str(n) for n in sorted({r["points"] for r in sc["rows"]})) +
+              " points), fitted exponent of time ∝ points^k: " +
+              ", ".join(f"{k} {v:.2f}" for k, v in sc["exponents"].items()) + "."]
+    ba = next((p["before_after"] for p in doc["pictures"].values() if p.get("before_after")), None)
+    if ba and ba.get("file"):
+        L += ["", f"![before and after]({rel}/{ba['file']})", "",
+              f"*{ba['case']}, hole {ba['hole']}: the input, scanmend's fill, the Screened "
+              "Poisson peer's fill (scanmend render).*"]
+    L += ["", README_END]
+    return L
+
+
+def update_readme(doc, readme, out_dir):
+    """Replaces the block between the README's markers (appends one if it has none)."""
+    text = open(readme).read()
+    rel = os.path.relpath(os.path.abspath(out_dir), os.path.dirname(os.path.abspath(readme)))
+    block = "\n".join(readme_summary(doc, rel))
+    if README_BEGIN in text and README_END in text:
+        head, rest = text.split(README_BEGIN, 1)
+        tail = rest.split(README_END, 1)[1]
+        text = head + block + tail
+    else:
+        text = text.rstrip("\n") + "\n\n## Benchmark summary\n\n" + block + "\n"
+    tmp = readme + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, readme)

@@ -28,6 +28,7 @@ from runner import expect_outputs, run  # noqa: E402
 PY = "/usr/bin/python3"
 PEERS = os.path.join(REPO, "bench", "peers")
 MODELS = ["bunny_closed", "armadillo", "rocker_arm"]
+README_CASE = "bunny_photo_holes"  # the README's before/after picture
 SEEDS = {"bunny_closed": 11, "armadillo": 12, "rocker_arm": 13, "room_fragment_rgb": 14,
          "kinect_tabletop_rgb": 15, "bunny_photo": 16, "dragon": 17}
 
@@ -203,7 +204,8 @@ class Bench:
         pst = os.path.join(rdir, "poisson_stats.json")
         if "poisson" in peers:
             r = self.peer([PY, os.path.join(PEERS, "poisson_fill.py"), inp, holes, "-o", pout,
-                           "--stats", pst, "--orient", truth.get("orient", "tangent")], pst,
+                           "--stats", pst, "--orient", truth.get("orient", "mesh"),
+                           "--reference-normals", os.path.join(cdir, "mesh_normals.npy")], pst,
                           [pout])
             add("poisson", r, read_new(pout) if r["status"] == "ok" else None)
 
@@ -296,7 +298,32 @@ class Bench:
                     "poisson": self.render(pmerged, os.path.join(
                         self.pics, f"{name}_h{hid}_poisson.jpg"), **kw)
                     if os.path.exists(pmerged) else {"file": None, "status": "no Poisson fill"}})
+        if with_fill and name == README_CASE and truth["holes"]:
+            p["before_after"] = self.before_after(inp, filled, pmerged, truth["holes"][0])
         self.results["pictures"][name] = p
+
+    def before_after(self, inp, filled, pmerged, hole):
+        """README picture: one hole before, filled by scanmend, filled by the Poisson peer."""
+        kw = dict(look_at=hole["center"], radius=2.0 * hole["radius"], size="256x256")
+        panels = [self.render(path, os.path.join(self.pics, f"readme_{tag}.jpg"), **kw)
+                  for tag, path in (("input", inp), ("scanmend", filled), ("poisson", pmerged))]
+        bad = [q["status"] for q in panels if not q.get("file")]
+        if bad:
+            return {"file": None, "status": "; ".join(bad)}
+        from PIL import Image
+        imgs = [Image.open(os.path.join(self.out, q["file"])) for q in panels]
+        w, h = sum(i.width for i in imgs) + 8 * (len(imgs) - 1), max(i.height for i in imgs)
+        sheet = Image.new("RGB", (w, h), (255, 255, 255))
+        x = 0
+        for i in imgs:
+            sheet.paste(i, (x, 0))
+            x += i.width + 8
+        path = os.path.join(self.pics, "before_after.jpg")
+        sheet.save(path, quality=80)
+        for q in panels:
+            os.remove(os.path.join(self.out, q["file"]))
+        return {"file": os.path.relpath(path, self.out), "status": "ok",
+                "case": README_CASE, "hole": hole["id"]}
 
     # ------------------------------------------------------------ scaling
     def scaling(self, sizes):
@@ -308,22 +335,27 @@ class Bench:
             t0 = time.perf_counter()
             cases.resample_mesh(os.path.join(self.a.data, "dragon.ply"), n, 7, f)
             log(f"scaling: resampled {n} points in {time.perf_counter() - t0:.1f}s")
+            holes = os.path.join(sdir, f"holes_{n}.json")
             for cmd in ("info", "normals", "detect", "fill"):
                 st = os.path.join(sdir, f"{cmd}_{n}_stats.json")
-                outp = os.path.join(sdir, f"{cmd}_{n}.out")
+                outp = os.path.join(sdir, f"{cmd}_{n}.ply")
                 if cmd == "info":
                     r = self.sm("info", f, stats=st, outputs=[st], timeout=300)
                 elif cmd == "detect":
-                    r = self.sm("detect", f, "-o", outp, stats=st, outputs=[outp], timeout=300)
-                else:
-                    r = self.sm(cmd, f, "-o", outp + ".ply", stats=st, outputs=[outp + ".ply"],
+                    r = self.sm("detect", f, "-o", holes, stats=st, outputs=[holes], timeout=300)
+                elif cmd == "fill" and os.path.exists(holes):
+                    # The detection just measured is not repeated: fill times its own stages.
+                    r = self.sm("fill", f, "--holes", holes, "-o", outp, stats=st, outputs=[outp],
                                 timeout=300)
+                else:
+                    r = self.sm(cmd, f, "-o", outp, stats=st, outputs=[outp], timeout=300)
                 rows.append({"points": n, "command": cmd, "run": slim(r)})
                 log(f"scaling {n:8d} {cmd:8s} {r['status']} wall={fmt(r.get('wall_s'))}")
-                for p in (outp, outp + ".ply"):
-                    if os.path.exists(p):
-                        os.remove(p)
-            os.remove(f)
+                if os.path.exists(outp):
+                    os.remove(outp)
+            for p in (f, holes):
+                if os.path.exists(p):
+                    os.remove(p)
         fits = {}
         for cmd in ("info", "normals", "detect", "fill"):
             pts = [(r["points"], r["run"]["wall_s"]) for r in rows
@@ -361,7 +393,7 @@ class Bench:
             truth = cases.build_fill_case(
                 cdir, src, spec["name"], SEEDS[spec["source"]], n_holes=spec.get("n_holes", 4),
                 noise=spec["noise"], kind=spec["kind"], rmin=spec.get("rmin", 0.02),
-                rmax=spec.get("rmax", 0.07), orient=spec.get("orient", "tangent"),
+                rmax=spec.get("rmax", 0.07), orient=spec.get("orient", "mesh"),
                 margin=spec.get("margin", 0.03))
             built[spec["name"]] = (cdir, truth, spec)
             log(f"case {spec['name']} built in {time.perf_counter() - t0:.1f}s "
@@ -417,6 +449,10 @@ class Bench:
                "cases": self.case_info, "peers": report.peer_info(self.results),
                **self.results}
         report.write(doc, self.out)
+        # Only the full benchmark into the repo's results rewrites the README's summary.
+        if final and not a.only and not a.quick and \
+                os.path.abspath(self.out) == os.path.join(REPO, "bench", "results"):
+            report.update_readme(doc, os.path.join(REPO, "README.md"), self.out)
 
 
 # ---------------------------------------------------------------- helpers

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """Screened Poisson peer (Open3D create_from_point_cloud_poisson) sampled inside the holes.
 
-usage: poisson_fill.py INPUT.ply HOLES.json -o NEW.ply [--stats stats.json] [--orient tangent|camera|file]
+usage: poisson_fill.py INPUT.ply HOLES.json -o NEW.ply [--stats stats.json]
+                       [--orient tangent|camera|file|mesh] [--reference-normals N.npy]
 
-Normals are estimated (30 nearest neighbours) and oriented consistently: by the tangent-plane
-MST (k = 16) for closed models, towards the camera at the origin for the single-view Kinect
-frame, and flipped to agree with the file's normals for the RGB-D fragment. The reconstruction
+Normals are estimated (30 nearest neighbours) and oriented consistently: flipped to agree with
+the true mesh's vertex normals (`mesh`, an oracle, for the punched closed models: the peer gets
+the best orientation there is, and Open3D's tangent-plane MST, `tangent`, took 150 s on the
+dragon), towards the camera at the origin for the single-view Kinect frame, and flipped to agree
+with the file's normals for the RGB-D fragment. The reconstruction
 runs at depth 9 (scale 1.1, no linear fit) on all points, with their colours. "Inside a hole"
 means: Poisson-surface points within the hole's radius + 2 s of its centre AND farther than
 1.0 s from every input point (s = mean NN spacing). The surface there is sampled by Poisson-disk
@@ -33,7 +36,8 @@ def main():
     ap.add_argument("holes")
     ap.add_argument("-o", "--output", required=True)
     ap.add_argument("--stats")
-    ap.add_argument("--orient", default="tangent", choices=["tangent", "camera", "file"])
+    ap.add_argument("--orient", default="tangent", choices=["tangent", "camera", "file", "mesh"])
+    ap.add_argument("--reference-normals", help="(N, 3) .npy of true normals, for --orient mesh")
     a = ap.parse_args()
     st = Stages()
     st.start("read")
@@ -50,9 +54,10 @@ def main():
     st.start("orient")
     if a.orient == "camera":
         pc.orient_normals_towards_camera_location(np.zeros(3))
-    elif a.orient == "file" and fnrm is not None:
+    elif (a.orient == "file" and fnrm is not None) or a.orient == "mesh":
+        ref = fnrm if a.orient == "file" else np.load(a.reference_normals)
         n = np.asarray(pc.normals)
-        flip = np.sum(n * fnrm, axis=1) < 0
+        flip = np.sum(n * ref, axis=1) < 0
         n[flip] *= -1
         pc.normals = o3d.utility.Vector3dVector(n)
     else:
