@@ -2,7 +2,8 @@
 # GoogleTest executables with scanmend_add_test().
 include(GoogleTest)
 
-add_library(scanmend_test_support STATIC support/data_path.cpp support/fixtures.cpp)
+add_library(scanmend_test_support STATIC support/data_path.cpp support/fixtures.cpp
+                                          support/reader_testing.cpp)
 target_include_directories(scanmend_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scanmend_test_support PUBLIC scanmend_core GTest::gtest)
 target_compile_definitions(scanmend_test_support PRIVATE
@@ -18,7 +19,7 @@ function(scanmend_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(module core io spatial geometry render detect select align fill cli install)
+foreach(module core io spatial geometry render detect select align fill serve cli install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/tests.cmake)
     include(${module}/tests.cmake)
   endif()

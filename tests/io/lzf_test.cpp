@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "support/reader_testing.h"
+
 namespace scanmend {
 namespace {
 
@@ -16,54 +18,8 @@ Bytes bytes_of(const std::string& text) {
   return Bytes(text.begin(), text.end());
 }
 
-// A small LZF compressor for the tests (greedy, one hash slot per 3-byte prefix), producing the
-// chunk layout of liblzf: literal runs of up to 32 bytes and back-references of 3..264 bytes at
-// distances 1..8192. `references` counts the back-references it emitted.
 Bytes compress(const Bytes& in, std::size_t* references = nullptr) {
-  Bytes out;
-  std::vector<std::int64_t> table(1 << 14, -1);
-  std::size_t literal_start = 0, i = 0;
-  auto flush = [&](std::size_t end) {
-    while (literal_start < end) {
-      const std::size_t run = std::min<std::size_t>(32, end - literal_start);
-      out.push_back(static_cast<std::uint8_t>(run - 1));
-      out.insert(out.end(), in.begin() + literal_start, in.begin() + literal_start + run);
-      literal_start += run;
-    }
-  };
-  if (references) *references = 0;
-  while (i < in.size()) {
-    std::size_t length = 0, distance = 0;
-    if (i + 2 < in.size()) {
-      const std::uint32_t h = ((in[i] << 16) | (in[i + 1] << 8) | in[i + 2]) * 2654435761u >> 18;
-      const std::int64_t candidate = table[h];
-      table[h] = static_cast<std::int64_t>(i);
-      if (candidate >= 0 && i - candidate <= 8192) {
-        const auto c = static_cast<std::size_t>(candidate);
-        while (i + length < in.size() && length < 264 && in[c + length] == in[i + length])
-          ++length;
-        distance = i - c;
-      }
-    }
-    if (length >= 3) {
-      flush(i);
-      const std::size_t offset = distance - 1, code = length - 2;
-      if (code < 7) {
-        out.push_back(static_cast<std::uint8_t>((code << 5) | (offset >> 8)));
-      } else {
-        out.push_back(static_cast<std::uint8_t>((7 << 5) | (offset >> 8)));
-        out.push_back(static_cast<std::uint8_t>(code - 7));
-      }
-      out.push_back(static_cast<std::uint8_t>(offset & 0xff));
-      if (references) ++*references;
-      i += length;
-      literal_start = i;
-    } else {
-      ++i;
-    }
-  }
-  flush(in.size());
-  return out;
+  return test::lzf_compress(in, references);
 }
 
 LzfResult decompress(const Bytes& in, Bytes& out) {

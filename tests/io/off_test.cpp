@@ -11,13 +11,12 @@
 #include "scanmend/io/read_point_cloud.h"
 #include "support/data_path.h"
 #include "support/fixtures.h"
+#include "support/reader_testing.h"
 
 namespace scanmend {
 namespace {
 
-std::span<const std::uint8_t> bytes_of(const std::string& text) {
-  return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
-}
+using test::bytes_of;
 
 ReadResult read(const std::string& text, const ReadOptions& options = {}) {
   return read_off_from_memory(bytes_of(text), "mesh.off", options);
@@ -25,17 +24,7 @@ ReadResult read(const std::string& text, const ReadOptions& options = {}) {
 
 void expect_error(const std::string& text, std::initializer_list<const char*> parts,
                   const ReadOptions& options = {}) {
-  std::string message;
-  try {
-    read(text, options);
-  } catch (const InputError& e) {
-    message = e.what();
-  }
-  ASSERT_FALSE(message.empty()) << "no InputError for:\n" << text;
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_EQ(message.rfind("mesh.off: ", 0), 0u) << message;
-  for (const char* part : parts)
-    EXPECT_NE(message.find(part), std::string::npos) << message;
+  test::expect_input_error([&] { read(text, options); }, "mesh.off", parts, text);
 }
 
 const char* kCube =

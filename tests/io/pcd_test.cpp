@@ -15,55 +15,13 @@
 #include "scanmend/io/read_point_cloud.h"
 #include "support/data_path.h"
 #include "support/fixtures.h"
+#include "support/reader_testing.h"
 
 namespace scanmend {
 namespace {
 
 using Bytes = std::vector<std::uint8_t>;
-
-// LZF compressor for the tests: literal runs plus greedy back-references (liblzf chunk layout).
-Bytes lzf_compress(const Bytes& in, std::size_t& references) {
-  Bytes out;
-  std::vector<std::int64_t> table(1 << 14, -1);
-  std::size_t literal_start = 0, i = 0;
-  references = 0;
-  auto flush = [&](std::size_t end) {
-    while (literal_start < end) {
-      const std::size_t run = std::min<std::size_t>(32, end - literal_start);
-      out.push_back(static_cast<std::uint8_t>(run - 1));
-      out.insert(out.end(), in.begin() + literal_start, in.begin() + literal_start + run);
-      literal_start += run;
-    }
-  };
-  while (i < in.size()) {
-    std::size_t length = 0, distance = 0;
-    if (i + 2 < in.size()) {
-      const std::uint32_t h = ((in[i] << 16) | (in[i + 1] << 8) | in[i + 2]) * 2654435761u >> 18;
-      const std::int64_t candidate = table[h];
-      table[h] = static_cast<std::int64_t>(i);
-      if (candidate >= 0 && i - candidate <= 8192) {
-        const auto c = static_cast<std::size_t>(candidate);
-        while (i + length < in.size() && length < 264 && in[c + length] == in[i + length])
-          ++length;
-        distance = i - c;
-      }
-    }
-    if (length < 3) {
-      ++i;
-      continue;
-    }
-    flush(i);
-    const std::size_t offset = distance - 1, code = length - 2;
-    out.push_back(static_cast<std::uint8_t>((std::min<std::size_t>(code, 7) << 5) | (offset >> 8)));
-    if (code >= 7) out.push_back(static_cast<std::uint8_t>(code - 7));
-    out.push_back(static_cast<std::uint8_t>(offset & 0xff));
-    ++references;
-    i += length;
-    literal_start = i;
-  }
-  flush(in.size());
-  return out;
-}
+using test::bytes_of;
 
 struct Field {
   std::string name;
@@ -132,10 +90,6 @@ struct Table {
   }
 };
 
-std::span<const std::uint8_t> span_of(const std::string& text) {
-  return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
-}
-
 Bytes concat(const std::string& head, const Bytes& body) {
   Bytes out(head.begin(), head.end());
   out.insert(out.end(), body.begin(), body.end());
@@ -144,7 +98,7 @@ Bytes concat(const std::string& head, const Bytes& body) {
 
 Bytes compressed_file(const std::string& head, const Bytes& columns, std::size_t* refs = nullptr) {
   std::size_t references = 0;
-  const Bytes packed = lzf_compress(columns, references);
+  const Bytes packed = test::lzf_compress(columns, &references);
   if (refs) *refs = references;
   Bytes body;
   put(body, static_cast<std::uint32_t>(packed.size()));
@@ -159,21 +113,11 @@ ReadResult read(std::span<const std::uint8_t> bytes, const ReadOptions& options 
 
 void expect_error(std::span<const std::uint8_t> bytes, std::initializer_list<const char*> parts,
                   const ReadOptions& options = {}) {
-  std::string message;
-  try {
-    read(bytes, options);
-  } catch (const InputError& e) {
-    message = e.what();
-  }
-  ASSERT_FALSE(message.empty()) << "no InputError";
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_EQ(message.rfind("scan.pcd: ", 0), 0u) << message;
-  for (const char* part : parts)
-    EXPECT_NE(message.find(part), std::string::npos) << message;
+  test::expect_input_error([&] { read(bytes, options); }, "scan.pcd", parts);
 }
 void expect_error(const std::string& text, std::initializer_list<const char*> parts,
                   const ReadOptions& options = {}) {
-  expect_error(span_of(text), parts, options);
+  expect_error(bytes_of(text), parts, options);
 }
 
 float float_bits(std::uint32_t bits) {
@@ -197,7 +141,7 @@ TEST(Pcd, AsciiWithPackedRgbNormalsAndIntensity) {
                                   3, 1, "ascii") +
                            "1 2 3 " + std::to_string(pack(255, 0, 128)) + " 0 0 1 0.5\r\n" +
                            "4 5 6 " + float_text + " 0 1 0 7\n\n-1 -2 -3e2 0 1 0 0 -1\n";
-  const auto r = read(span_of(text));
+  const auto r = read(bytes_of(text));
   EXPECT_EQ(r.diagnostics.format, "pcd ascii");
   EXPECT_EQ(r.diagnostics.declared_points, 3u);
   ASSERT_EQ(r.cloud.size(), 3u);
@@ -345,7 +289,7 @@ TEST(Pcd, AsciiNanPointsAndOlderHeaderWithoutCountAndPoints) {
   const std::string text =
       "VERSION .5\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nDATA ascii\n"
       "1 2 3\nnan nan nan\n4 5 6\n";
-  const auto r = read(span_of(text));
+  const auto r = read(bytes_of(text));
   ASSERT_EQ(r.cloud.size(), 2u);
   EXPECT_EQ(r.diagnostics.dropped_nonfinite, 1u);
   EXPECT_EQ(r.cloud.source_index_of(1), 2);

@@ -8,12 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "support/reader_testing.h"
+
 namespace scanmend::io_detail {
 namespace {
 
-std::span<const std::uint8_t> bytes_of(const std::string& s) {
-  return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
-}
+using ::scanmend::test::bytes_of;
 
 template <class F>
 std::string error_of(F&& f) {

@@ -8,13 +8,12 @@
 
 #include "scanmend/core/error.h"
 #include "support/data_path.h"
+#include "support/reader_testing.h"
 
 namespace scanmend {
 namespace {
 
-std::span<const std::uint8_t> bytes_of(const std::string& text) {
-  return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
-}
+using test::bytes_of;
 
 std::string format_of(const std::string& text, const std::string& name) {
   return read_point_cloud_from_memory(bytes_of(text), name).diagnostics.format;

@@ -11,36 +11,20 @@
 #include "scanmend/io/read_point_cloud.h"
 #include "support/data_path.h"
 #include "support/fixtures.h"
+#include "support/reader_testing.h"
 
 namespace scanmend {
 namespace {
 
-std::span<const std::uint8_t> bytes_of(const std::string& text) {
-  return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
-}
+using test::bytes_of;
 
 ReadResult read(const std::string& text, const ReadOptions& options = {}) {
   return read_xyz_from_memory(bytes_of(text), "scan.xyz", options);
 }
 
-// The InputError message of read(text), or "" when it does not throw.
-std::string error_of(const std::string& text, const ReadOptions& options = {}) {
-  try {
-    read(text, options);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 void expect_error(const std::string& text, std::initializer_list<const char*> parts,
                   const ReadOptions& options = {}) {
-  const std::string message = error_of(text, options);
-  ASSERT_FALSE(message.empty()) << "no InputError for:\n" << text;
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_EQ(message.rfind("scan.xyz: ", 0), 0u) << message;
-  for (const char* part : parts)
-    EXPECT_NE(message.find(part), std::string::npos) << message;
+  test::expect_input_error([&] { read(text, options); }, "scan.xyz", parts, text);
 }
 
 std::string shortest(float v) {
