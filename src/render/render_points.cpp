@@ -92,15 +92,19 @@ std::vector<std::size_t> bin_splats(const std::vector<Splat>& splats, int bands,
   const std::size_t n = splats.size();
   std::vector<std::size_t> counts(std::size_t(kChunks) * bands, 0);
   auto chunk_begin = [&](std::ptrdiff_t c) { return std::size_t(c) * n / std::size_t(kChunks); };
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t c = 0; c < kChunks; ++c) {
-    std::size_t* row = &counts[std::size_t(c) * bands];
+  // Calls visit(i, b) for every band b that splat i of chunk c touches, in increasing i.
+  auto for_each_band = [&](std::ptrdiff_t c, auto&& visit) {
     for (std::size_t i = chunk_begin(c); i < chunk_begin(c + 1); ++i) {
       const Splat& s = splats[i];
       if (s.r <= 0) continue;
       for (int b = band_of(s.y - s.r, bands); b <= band_of(s.y + s.r, bands); ++b)
-        ++row[b];
+        visit(i, b);
     }
+  };
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < kChunks; ++c) {
+    std::size_t* row = &counts[std::size_t(c) * bands];
+    for_each_band(c, [&](std::size_t, int b) { ++row[b]; });
   }
   std::vector<std::size_t> band_start(std::size_t(bands) + 1, 0);
   std::vector<std::size_t> cursor(counts.size());
@@ -117,12 +121,7 @@ std::vector<std::size_t> bin_splats(const std::vector<Splat>& splats, int bands,
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t c = 0; c < kChunks; ++c) {
     std::size_t* next = &cursor[std::size_t(c) * bands];
-    for (std::size_t i = chunk_begin(c); i < chunk_begin(c + 1); ++i) {
-      const Splat& s = splats[i];
-      if (s.r <= 0) continue;
-      for (int b = band_of(s.y - s.r, bands); b <= band_of(s.y + s.r, bands); ++b)
-        items[next[b]++] = Index(i);
-    }
+    for_each_band(c, [&](std::size_t i, int b) { items[next[b]++] = Index(i); });
   }
   return band_start;
 }
