@@ -213,8 +213,12 @@ def build_real_case(out, src, name, kind="real", min_radius_over_s=1.5):
     return truth
 
 
-def resample_mesh(src_ply, n, seed, out):
-    """Area-weighted uniform resampling of a mesh's surface, seeded."""
+def resample_mesh(src_ply, n, seed, out, n_holes=0, hole_radius=0.03, holes_out=None):
+    """Area-weighted uniform resampling of a mesh's surface, seeded. With n_holes > 0, the
+    points within hole_radius x diagonal of n_holes mesh vertices (drawn with the same seed, so
+    the same holes at every size, at least 3 radii apart) are removed, and the true holes are
+    written to holes_out in scanmend's holes.json format (rim: the kept points within 2 s of the
+    ball). Returns the number of points written."""
     p = plyio.read_ply(src_ply)
     x, f = p.xyz(), p.faces
     a = 0.5 * np.linalg.norm(np.cross(x[f[:, 1]] - x[f[:, 0]], x[f[:, 2]] - x[f[:, 0]]), axis=1)
@@ -223,4 +227,29 @@ def resample_mesh(src_ply, n, seed, out):
     r1, r2 = np.sqrt(rng.random(n)), rng.random(n)
     pts = ((1 - r1)[:, None] * x[f[t, 0]] + (r1 * (1 - r2))[:, None] * x[f[t, 1]] +
            (r1 * r2)[:, None] * x[f[t, 2]])
-    plyio.write_ply(out, pts, comment=f"dragon resampled at {n} points, seed {seed}")
+    if n_holes == 0:
+        plyio.write_ply(out, pts, comment=f"dragon resampled at {n} points, seed {seed}")
+        return n
+    r = hole_radius * float(np.linalg.norm(x.max(0) - x.min(0)))
+    centres = []
+    for c in rng.permutation(len(x)):
+        if all(np.linalg.norm(x[c] - d) > 3 * r for d in centres):
+            centres.append(x[c])
+        if len(centres) == n_holes:
+            break
+    kd = cKDTree(pts)
+    drop = np.zeros(n, bool)
+    for c in centres:
+        drop[kd.query_ball_point(c, r)] = True
+    kept = pts[~drop]
+    kd = cKDTree(kept)
+    s = float(kd.query(kept, k=2)[0][:, 1].mean())
+    holes = []
+    for i, c in enumerate(centres):
+        rim = [j for j in kd.query_ball_point(c, r + 2 * s)]
+        holes.append({"id": i, "center": c, "radius": r, "normal": np.zeros(3),
+                      "rim": np.sort(np.asarray(rim, np.int64))})
+    plyio.write_ply(out, kept, comment=f"dragon resampled at {n} points, seed {seed}, "
+                    f"{n_holes} ball holes of radius {hole_radius} x diagonal")
+    json.dump(_holes_json(len(kept), s, holes), open(holes_out, "w"))
+    return len(kept)

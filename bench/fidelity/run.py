@@ -28,6 +28,7 @@ from runner import expect_outputs, run  # noqa: E402
 PY = "/usr/bin/python3"
 PEERS = os.path.join(REPO, "bench", "peers")
 MODELS = ["bunny_closed", "armadillo", "rocker_arm"]
+SCALING_HOLES = 6  # ball holes punched in each resampled dragon (radius 3 % of the diagonal)
 README_CASE = "bunny_photo_holes"  # the README's before/after picture
 SEEDS = {"bunny_closed": 11, "armadillo": 12, "rocker_arm": 13, "room_fragment_rgb": 14,
          "kinect_tabletop_rgb": 15, "bunny_photo": 16, "dragon": 17}
@@ -332,9 +333,12 @@ class Bench:
         rows = []
         for n in sizes:
             f = os.path.join(sdir, f"dragon_{n}.ply")
+            truth = os.path.join(sdir, f"truth_holes_{n}.json")
             t0 = time.perf_counter()
-            cases.resample_mesh(os.path.join(self.a.data, "dragon.ply"), n, 7, f)
-            log(f"scaling: resampled {n} points in {time.perf_counter() - t0:.1f}s")
+            kept = cases.resample_mesh(os.path.join(self.a.data, "dragon.ply"), n, 7, f,
+                                       n_holes=SCALING_HOLES, holes_out=truth)
+            log(f"scaling: resampled {n} points ({kept} after punching {SCALING_HOLES} holes) "
+                f"in {time.perf_counter() - t0:.1f}s")
             holes = os.path.join(sdir, f"holes_{n}.json")
             for cmd in ("info", "normals", "detect", "fill"):
                 st = os.path.join(sdir, f"{cmd}_{n}_stats.json")
@@ -343,17 +347,18 @@ class Bench:
                     r = self.sm("info", f, stats=st, outputs=[st], timeout=300)
                 elif cmd == "detect":
                     r = self.sm("detect", f, "-o", holes, stats=st, outputs=[holes], timeout=300)
-                elif cmd == "fill" and os.path.exists(holes):
-                    # The detection just measured is not repeated: fill times its own stages.
-                    r = self.sm("fill", f, "--holes", holes, "-o", outp, stats=st, outputs=[outp],
-                                timeout=300)
+                elif cmd == "fill":
+                    # The true holes, so that every size fills the same six holes (and fill
+                    # times its own stages, not a second detection).
+                    r = self.sm("fill", f, "--holes", truth, "-o", outp, stats=st,
+                                outputs=[outp], timeout=300)
                 else:
                     r = self.sm(cmd, f, "-o", outp, stats=st, outputs=[outp], timeout=300)
                 rows.append({"points": n, "command": cmd, "run": slim(r)})
                 log(f"scaling {n:8d} {cmd:8s} {r['status']} wall={fmt(r.get('wall_s'))}")
                 if os.path.exists(outp):
                     os.remove(outp)
-            for p in (f, holes):
+            for p in (f, holes, truth):
                 if os.path.exists(p):
                     os.remove(p)
         fits = {}
