@@ -47,6 +47,13 @@ const char* scalar_name(ScalarType type) {
   return "?";
 }
 
+std::int64_t PointCloud::source_point_count() const {
+  std::int64_t n = std::max<std::int64_t>(source_points, std::int64_t(size()));
+  for (std::int64_t s : source_index)
+    n = std::max(n, s + 1);
+  return n;
+}
+
 ScalarField* PointCloud::find_field(std::string_view name) {
   for (auto& f : fields)
     if (f.name == name) return &f;
@@ -110,6 +117,7 @@ PointCloud select_points(const PointCloud& cloud, std::span<const Index> indices
   out.source_index.reserve(indices.size());
   for (Index i : indices)
     out.source_index.push_back(cloud.source_index_of(i));
+  out.source_points = cloud.source_point_count();
   if (!cloud.triangles.empty()) {
     constexpr Index kAbsent = ~Index{0};
     std::vector<Index> remap(cloud.size(), kAbsent);

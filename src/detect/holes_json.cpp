@@ -25,10 +25,7 @@ json file_indices(std::span<const Index> indices, const PointCloud& cloud) {
 
 // Largest file vertex index + 1 of the cloud: the "points" a holes.json must agree with.
 std::int64_t file_point_count(const PointCloud& cloud) {
-  std::int64_t n = std::int64_t(cloud.size());
-  for (std::int64_t s : cloud.source_index)
-    n = std::max(n, s + 1);
-  return n;
+  return cloud.source_point_count();
 }
 
 }  // namespace

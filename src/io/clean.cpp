@@ -175,6 +175,7 @@ void clean_point_cloud(ReadResult& result, const ReadOptions& options, const std
   const std::uint64_t merged = n - nonfinite - kept;
 
   // Source indices compose with any the reader already set (e.g. after its own filtering).
+  if (cloud.source_points == 0) cloud.source_points = std::int64_t(n);
   if (cloud.source_index.empty()) {
     cloud.source_index.resize(n);
     for (std::size_t i = 0; i < n; ++i)

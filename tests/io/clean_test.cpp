@@ -92,6 +92,17 @@ TEST(CleanPointCloud, MergesBitIdenticalDuplicatesKeepingTheFirst) {
   EXPECT_EQ(r.cloud.triangles[0], (std::array<Index, 3>{0, 1, 2}));
 }
 
+TEST(CleanPointCloud, TrailingDuplicatesStillCountAsFileVertices) {
+  // The file's last vertices merge into earlier ones: files that name file indices (holes.json)
+  // must still be checked against the file's 5 vertices, not against the largest kept index.
+  ReadResult r = make({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 0, 0}});
+  clean_point_cloud(r, {}, "a.ply");
+  ASSERT_EQ(r.cloud.size(), 3u);
+  EXPECT_EQ(r.cloud.source_points, 5);
+  EXPECT_EQ(r.cloud.source_point_count(), 5);
+  EXPECT_EQ(select_points(r.cloud, std::vector<Index>{1}).source_point_count(), 5);
+}
+
 TEST(CleanPointCloud, MergeCanBeTurnedOff) {
   ReadResult r = make({{0, 0, 0}, {0, 0, 0}});
   ReadOptions options;

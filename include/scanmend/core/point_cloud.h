@@ -53,6 +53,9 @@ struct PointCloud {
   /// (hole boundaries) refer to the input file's vertex order even after NaN points were dropped
   /// or duplicates merged. Empty means the identity.
   std::vector<std::int64_t> source_index;
+  /// Vertices of the source file (merged duplicates and dropped points included), so that files
+  /// naming file indices (holes.json, plans) can be checked against it; 0 = unknown.
+  std::int64_t source_points = 0;
 
   std::size_t size() const { return positions.size(); }
   bool empty() const { return positions.empty(); }
@@ -62,6 +65,9 @@ struct PointCloud {
 
   /// Index in the source file of point `i`.
   std::int64_t source_index_of(Index i) const { return source_index.empty() ? i : source_index[i]; }
+  /// Vertex count of the source file: source_points when known, never less than the largest
+  /// source index + 1 nor than size().
+  std::int64_t source_point_count() const;
 
   ScalarField* find_field(std::string_view name);
   const ScalarField* find_field(std::string_view name) const;
