@@ -160,6 +160,17 @@ Scores score(const PointCloud& cloud, const std::vector<TrueHole>& truth,
   std::size_t good = 0;
   for (Index i : detected)
     if (std::sqrt(rt.nearest(cloud.positions[i]).sq_distance) <= 2 * s) ++good;
+  if (std::getenv("DETECT_VERBOSE"))
+    for (const auto& h : res.holes) {
+      std::vector<float> d;
+      for (Index i : h.boundary)
+        d.push_back(std::sqrt(rt.nearest(cloud.positions[i]).sq_distance) / s);
+      std::sort(d.begin(), d.end());
+      std::printf(
+          "   hole boundary %zu pts, distance to removed / s: median %.2f p75 %.2f p90 %.2f max "
+          "%.2f\n",
+          d.size(), d[d.size() / 2], d[d.size() * 3 / 4], d[d.size() * 9 / 10], d.back());
+    }
   sc.bprec = detected.empty() ? 0 : double(good) / double(detected.size());
   std::vector<Vec3f> dpts;
   for (Index i : detected)
@@ -331,6 +342,14 @@ DetectOptions options_from_env() {
   if (const char* v = std::getenv("DETECT_TWO")) o.require_two_sides = std::stoi(v) != 0;
   if (const char* v = std::getenv("DETECT_M26")) o.membrane_26_connected = std::stoi(v) != 0;
   if (const char* v = std::getenv("DETECT_WEDGE")) o.membrane_angle_deg = std::stof(v);
+  if (const char* v = std::getenv("DETECT_OUTLIERS")) o.remove_outliers = std::stoi(v) != 0;
+  if (const char* v = std::getenv("DETECT_ONR")) o.outlier_neighbor_ratio = std::stof(v);
+  if (const char* v = std::getenv("DETECT_BAND")) o.max_band_cells = std::stoi(v);
+  if (const char* v = std::getenv("DETECT_LINK")) o.curve_link_spacings = std::stof(v);
+  if (const char* v = std::getenv("DETECT_WIDE")) o.min_gap_spacings = std::stof(v);
+  if (const char* v = std::getenv("DETECT_RATIO")) o.max_rim_spacing_ratio = std::stof(v);
+  if (const char* v = std::getenv("DETECT_INTERIOR"))
+    o.max_interior_samples = std::size_t(std::stoi(v));
   return o;
 }
 
@@ -398,6 +417,10 @@ int main(int argc, char** argv) {
         const auto res = detect_holes(cloud, options_from_env());
         t = now() - t;
         const Scores sc = score(cloud, truth, res, s);
+        if (std::getenv("DETECT_VERBOSE"))
+          for (const auto& th : truth)
+            std::printf("   truth c (%.4f %.4f %.4f) r %.4f\n", th.center.x(), th.center.y(),
+                        th.center.z(), th.radius);
         std::printf(
             "%s trial %d noise %.1fs: true %d detected %d matched %d | boundary prec %.3f rec "
             "%.3f | %.2fs\n",

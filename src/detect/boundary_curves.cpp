@@ -36,7 +36,15 @@ struct UnionFind {
 
 std::vector<std::vector<Index>> separate_boundary_curves(std::span<const Vec3f> points,
                                                          std::span<const Index> indices, float r) {
+  return separate_boundary_curves(points, indices, r, {});
+}
+
+std::vector<std::vector<Index>> separate_boundary_curves(std::span<const Vec3f> points,
+                                                         std::span<const Index> indices, float r,
+                                                         std::span<const float> link_radius) {
   SCANMEND_CHECK(r > 0, "separate_boundary_curves: r must be positive");
+  SCANMEND_CHECK(link_radius.empty() || link_radius.size() == indices.size(),
+                 "separate_boundary_curves: one link radius per index");
   const std::size_t m = indices.size();
   std::vector<std::vector<Index>> curves;
   if (m == 0) return curves;
@@ -48,10 +56,21 @@ std::vector<std::vector<Index>> separate_boundary_curves(std::span<const Vec3f> 
   const KdTree tree(sub);
   UnionFind uf(m);
   std::vector<Neighbor> found;
+  const float max_link =
+      link_radius.empty() ? r
+                          : std::max(r, *std::max_element(link_radius.begin(), link_radius.end()));
   for (std::size_t j = 0; j < m; ++j) {
-    tree.radius(sub[j], r, found);
-    for (const Neighbor& nb : found)
-      if (nb.index > j) uf.unite(Index(j), nb.index);
+    // Partner j2 joins j within max(r, (l_j + l_j2) / 2) ≤ max(r, (l_j + max_link) / 2).
+    const float reach = link_radius.empty() ? r : std::max(r, 0.5f * (link_radius[j] + max_link));
+    tree.radius(sub[j], reach, found);
+    for (const Neighbor& nb : found) {
+      if (nb.index <= j) continue;
+      if (!link_radius.empty()) {
+        const float lim = std::max(r, 0.5f * (link_radius[j] + link_radius[nb.index]));
+        if (nb.sq_distance > lim * lim) continue;
+      }
+      uf.unite(Index(j), nb.index);
+    }
   }
   std::vector<Index> order(m);
   std::iota(order.begin(), order.end(), 0);

@@ -103,11 +103,136 @@ float angular_coverage(std::span<const Vec3f> pts, std::span<const Index> ids,
   return float(std::count(hit, hit + sectors, 1)) / float(sectors);
 }
 
+// The one of 36 angular sectors holding angle `a` (radians, −π..π).
+int sector_of(float a) {
+  return std::clamp(int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*36), 0,
+                    35);
+}
+
+// The inner rim of a boundary curve around a centre in its plane: in each of 36 angular sectors
+// the point nearest the centre (the open-fan test also keeps second rows behind the rim).
+struct InnerRim {
+  float radius[36] = {};  // per sector; 0 where no point falls
+  int filled = 0;
+  Vec3f centroid = Vec3f::Zero();  // area centroid of the polygon through the inner points
+};
+
+InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit,
+                   const Vec3f& center) {
+  constexpr int sectors = 36;
+  InnerRim rim;
+  int best[sectors];
+  std::fill(best, best + sectors, -1);
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    const Vec3f d = pts[ids[j]] - center;
+    const float x = d.dot(fit.u), y = d.dot(fit.v);
+    const float a = std::atan2(y, x);
+    const int s =
+        std::clamp(int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors),
+                   0, sectors - 1);
+    const float rho = std::hypot(x, y);
+    if (best[s] < 0 || rho < rim.radius[s]) {
+      best[s] = int(j);
+      rim.radius[s] = rho;
+    }
+  }
+  std::vector<Vec3f> poly;
+  for (int s = 0; s < sectors; ++s)
+    if (best[s] >= 0) poly.push_back(pts[ids[std::size_t(best[s])]]);
+  rim.filled = int(poly.size());
+  if (poly.size() < 3) {
+    rim.centroid = center;
+    return rim;
+  }
+  // Area centroid of the polygon in the plane (a plain mean would lean towards dense sides);
+  // the height above the plane is the polygon points' mean.
+  double area = 0, cx = 0, cy = 0, hz = 0;
+  for (std::size_t j = 0; j < poly.size(); ++j) {
+    const Vec3f a = poly[j] - center, b = poly[(j + 1) % poly.size()] - center;
+    const double ax = a.dot(fit.u), ay = a.dot(fit.v), bx = b.dot(fit.u), by = b.dot(fit.v);
+    const double cross = ax * by - bx * ay;
+    area += cross;
+    cx += (ax + bx) * cross;
+    cy += (ay + by) * cross;
+    hz += a.dot(fit.normal);
+  }
+  if (std::abs(area) < 1e-20) {
+    rim.centroid = center;
+    return rim;
+  }
+  cx /= 3 * area;
+  cy /= 3 * area;
+  hz /= double(poly.size());
+  rim.centroid = center + float(cx) * fit.u + float(cy) * fit.v + float(hz) * fit.normal;
+  return rim;
+}
+
+// A point's local sampling spacing: the distance to its 6th neighbour (the k-th when the graph
+// holds fewer), the same rank as the global spacing s6.
+float local_spacing(const KnnGraph& graph, Index p) {
+  const auto d2 = graph.sq_distances_of(p);
+  return d2.empty() ? 0.0f : std::sqrt(d2[std::min<std::size_t>(5, d2.size() - 1)]);
+}
+
+// What a §5.4 curve of boundary points says about the gap it may bound (its plane `fit`).
+struct RimCurveEvidence {
+  Vec3f centre = Vec3f::Zero();  // area centroid of the inner rim
+  float coverage = 0;            // angular sectors around the centre holding rim points
+  float centre_gap = 0;          // distance from the centre to the nearest sample
+  std::size_t interior = 0;      // samples well inside the inner rim, near its plane
+  float rim_spacing = 0;         // median 6th-neighbour distance of the rim points
+  float spacing_ratio = 0;       // rim_spacing ÷ that of the ordinary samples next to the rim
+};
+
+RimCurveEvidence rim_curve_evidence(std::span<const Vec3f> pts, const KdTree& tree,
+                                    const KnnGraph& graph, const OpenFanResult& fan,
+                                    const std::vector<Index>& rim, const PlaneFit& fit,
+                                    float spacing, std::vector<Neighbor>& found) {
+  RimCurveEvidence ev;
+  // The centre: the area centroid of the inner rim, refined once around itself (the mean of
+  // the points leans towards the rim's densely flagged side).
+  InnerRim inner = inner_rim(pts, rim, fit, fit.center);
+  inner = inner_rim(pts, rim, fit, inner.centroid);
+  ev.centre = inner.centroid;
+  PlaneFit cfit = fit;
+  cfit.center = ev.centre;
+  ev.coverage = angular_coverage(pts, rim, cfit);
+  ev.centre_gap = std::sqrt(tree.nearest(ev.centre).sq_distance);
+  auto median = [](std::vector<float>& v) {
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<float> local, around;
+  for (const Index p : rim) {
+    local.push_back(local_spacing(graph, p));
+    for (const Index q : graph.neighbors(p))
+      if (!fan.boundary[q]) around.push_back(local_spacing(graph, q));
+  }
+  ev.rim_spacing = median(local);
+  if (!around.empty()) ev.spacing_ratio = ev.rim_spacing / median(around);
+  // Samples well inside the inner rim (1.5 rim spacings in from it), within a slab around the
+  // rim's plane so that the far side of a curved or thin part, which projects inside, does not
+  // count.
+  float rmax = 0;
+  for (const float r : inner.radius)
+    rmax = std::max(rmax, r);
+  tree.radius(ev.centre, rmax, found);
+  for (const Neighbor& nb : found) {
+    if (std::binary_search(rim.begin(), rim.end(), nb.index)) continue;
+    const Vec3f d = pts[nb.index] - ev.centre;
+    const float x = d.dot(fit.u), y = d.dot(fit.v);
+    const float r = inner.radius[sector_of(std::atan2(y, x))];
+    if (r > 0 && std::hypot(x, y) < r - 1.5f * ev.rim_spacing &&
+        std::abs(d.dot(fit.normal)) < std::max(3.0f * spacing, 0.25f * r))
+      ++ev.interior;
+  }
+  return ev;
+}
+
 // One connected set of membrane cells: where the fronts stopped in a gap of the surface.
 struct Membrane {
-  std::vector<Index> rim;           // distinct nearest samples of its cells (all boundary points)
-  float saddle = 0;                 // largest distance value inside it
-  Vec3f saddle_at = Vec3f::Zero();  // centre of the cell holding it
+  std::vector<Index> rim;  // distinct nearest samples of its cells (all boundary points)
+  float saddle = 0;        // largest distance value inside it
   bool touches_far = false;
   std::vector<std::uint32_t> sides;  // distinct flood regions touching it
 };
@@ -156,20 +281,80 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     for (const float v : score)
       var += (v - mean) * (v - mean);
     const double threshold = mean + 3.0 * std::sqrt(var / double(n_input - 1));
-    for (Index i = 0; i < n_input; ++i)
-      if (!(score[i] > threshold && score[i] > 2.0 * mean)) kept.push_back(i);
+    // With outlier_neighbor_ratio > 0 it must also stand out from its own neighbours: the
+    // samples of a sparsely tessellated region (the dragon's base, triangles 5–7× the median
+    // edge) score high against the cloud but not against each other, and dropping them makes
+    // point-set gaps (docs/detect.md: off by default, not a net gain on the benchmark).
+    for (Index i = 0; i < n_input; ++i) {
+      bool outlier = score[i] > threshold && score[i] > 2.0 * mean;
+      if (outlier && options.outlier_neighbor_ratio > 0) {
+        double around = 0;
+        for (const Index q : graph.neighbors(i).first(16))
+          around += score[q];
+        outlier = score[i] > double(options.outlier_neighbor_ratio) * around / 16.0;
+      }
+      if (!outlier) kept.push_back(i);
+    }
   } else {
     kept.resize(n_input);
     std::iota(kept.begin(), kept.end(), Index(0));
   }
   diag.outliers = n_input - kept.size();
   diag.points_used = kept.size();
-  if (kept.size() < n_input) {  // rare: rebuild on the kept points
+  if (kept.size() < n_input) {
+    // Rebuild the tree on the kept points, but keep the graph: a row none of whose neighbours
+    // was dropped is the same row among the kept points (renumbered: the renumbering keeps the
+    // order, so ties stay broken by index); only the rows next to an outlier are queried again.
+    // On the dragon (1925 outliers) that is ~4 % of the rows instead of a second graph (1.0 s).
     for (std::size_t j = 0; j < kept.size(); ++j)
       pts[j] = cloud.positions[kept[j]];
     pts.resize(kept.size());
     tree_ptr = std::make_unique<KdTree>(pts);
-    graph = build_knn_graph(*tree_ptr, graph_k);
+    std::vector<Index> new_index(n_input, kNoPoint);
+    for (std::size_t j = 0; j < kept.size(); ++j)
+      new_index[kept[j]] = Index(j);
+    KnnGraph renumbered;
+    renumbered.k = std::min(graph.k, kept.size() > 0 ? kept.size() - 1 : 0);
+    const std::size_t kk = renumbered.k;
+    renumbered.indices.resize(kept.size() * kk);
+    renumbered.sq_distances.resize(kept.size() * kk);
+#pragma omp parallel
+    {
+      std::vector<Index> idx(kk + 1);
+      std::vector<float> d2(kk + 1);
+#pragma omp for schedule(dynamic, 1024)
+      for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(kept.size()); ++t) {
+        const std::size_t j = std::size_t(t);
+        Index* out_i = renumbered.indices.data() + j * kk;
+        float* out_d = renumbered.sq_distances.data() + j * kk;
+        const auto row = graph.neighbors(kept[j]);
+        const auto row_d = graph.sq_distances_of(kept[j]);
+        bool intact = kk == graph.k;
+        for (std::size_t m = 0; m < kk && intact; ++m)
+          intact = new_index[row[m]] != kNoPoint;
+        if (intact) {
+          for (std::size_t m = 0; m < kk; ++m) {
+            out_i[m] = new_index[row[m]];
+            out_d[m] = row_d[m];
+          }
+          continue;
+        }
+        // As build_knn_graph does: k + 1 results, the point itself left out.
+        const std::size_t found = tree_ptr->knn(pts[j], kk + 1, idx.data(), d2.data());
+        std::size_t m = 0;
+        for (std::size_t q = 0; q < found && m < kk; ++q) {
+          if (idx[q] == Index(j)) continue;
+          out_i[m] = idx[q];
+          out_d[m] = d2[q];
+          ++m;
+        }
+        for (; m < kk; ++m) {
+          out_i[m] = out_i[m > 0 ? m - 1 : 0];
+          out_d[m] = out_d[m > 0 ? m - 1 : 0];
+        }
+      }
+    }
+    graph = std::move(renumbered);
   }
   const std::size_t n = pts.size();
   const KdTree& tree = *tree_ptr;
@@ -426,10 +611,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
         m.rim.push_back(grid.src[c]);
         int x, y, z;
         grid.coords(c, x, y, z);
-        if (grid.dist[c] > m.saddle) {
-          m.saddle = grid.dist[c];
-          m.saddle_at = grid.center(x, y, z);
-        }
+        m.saddle = std::max(m.saddle, grid.dist[c]);
         for (int dz = -1; dz <= 1; ++dz)
           for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
@@ -490,14 +672,13 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   const float r_grow = 1.5f * spacing.median_kth;
   // The hole record of an accepted rim: orientation, loop, area, confidence, centre, radius.
   auto finish_hole = [&](Hole& hole, const std::vector<Index>& boundary, const PlaneFit& fit,
-                         float coverage, float saddle, const Vec3f& saddle_at, bool two_sides) {
+                         float coverage, float saddle, bool two_sides) {
     double parallel = 0;
     Vec3f mean_normal = Vec3f::Zero();
     for (const Index p : boundary) {
       parallel += std::abs(fan.normals[p].dot(fit.normal));
       mean_normal += oriented[p];
     }
-    const float mean_radius = hole.radius;
     if (mean_normal.dot(hole.normal) < 0) hole.normal = -hole.normal;
     const LoopOrder loop = order_boundary_loop(pts, boundary);
     hole.closed = loop.closed;
@@ -532,9 +713,15 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
         coverage * float(parallel / double(boundary.size())) * (two_sides ? 1.0f : 0.75f);
     hole.boundary = boundary;  // working indices; mapped to the input's at the end
     hole.loop_order = loop.order;
-    // The saddle, where the fronts stopped furthest from the samples, is the paper's centre of
-    // the hole; it is kept when it lies within the rim (always, for a disc-like hole).
-    if ((saddle_at - fit.center).norm() < 0.5f * mean_radius) hole.center = saddle_at;
+    // The hole's centre: the area centroid of its inner rim (refined once around itself). The
+    // saddle, where the fronts stopped furthest from the samples, is the paper's centre, but on
+    // a lattice of cells 1.5 spacings wide it lands up to half a cell off, which on holes of 3–5
+    // cells is 0.4–0.5 of their radius (measured: one armadillo hole missed at 0.53).
+    {
+      InnerRim ir = inner_rim(pts, boundary, fit, hole.center);
+      ir = inner_rim(pts, boundary, fit, ir.centroid);
+      hole.center = ir.centroid;
+    }
     // The radius is the gap's inner radius: the 10th percentile of the boundary's distances to
     // the centre (the open-fan test also keeps a second row of points behind the rim).
     {
@@ -552,16 +739,12 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     if (groups.find(std::uint32_t(lead)) != lead) continue;
     std::vector<Index> rim;
     float saddle = 0;
-    Vec3f saddle_at = Vec3f::Zero();
     bool far = false;
     bool two_sides = false;
     for (const std::size_t i : candidates)
       if (groups.find(std::uint32_t(i)) == lead) {
         rim.insert(rim.end(), membranes[i].rim.begin(), membranes[i].rim.end());
-        if (membranes[i].saddle > saddle) {
-          saddle = membranes[i].saddle;
-          saddle_at = membranes[i].saddle_at;
-        }
+        saddle = std::max(saddle, membranes[i].saddle);
         far = far || membranes[i].touches_far;
         two_sides = two_sides || membranes[i].sides.size() >= 2;
       }
@@ -624,7 +807,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       ++diag.rejected_empty;
       continue;
     }
-    finish_hole(hole, boundary, fit, coverage, saddle, saddle_at, two_sides);
+    finish_hole(hole, boundary, fit, coverage, saddle, two_sides);
     holes.push_back(std::move(hole));
   }
   // Rim curves (§5.4 first, then classified): every EMST curve of boundary points that no
@@ -638,7 +821,14 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     for (const Hole& hole : holes)
       for (const Index p : hole.boundary)
         in_hole[p] = 1;
-    for (const auto& curve : separate_boundary_curves(pts, fan.boundary_points, r_curve)) {
+    // The §5.4 tolerance follows the local sampling (curve_link_spacings × a point's
+    // 6th-neighbour distance, at least the global r): the punched holes of the rocker arm lie
+    // in its coarsely tessellated parts, where one rim's points are several global spacings
+    // apart and the global r breaks the rim into pieces of 8–10 points.
+    std::vector<float> link(fan.boundary_points.size());
+    for (std::size_t j = 0; j < link.size(); ++j)
+      link[j] = options.curve_link_spacings * local_spacing(graph, fan.boundary_points[j]);
+    for (const auto& curve : separate_boundary_curves(pts, fan.boundary_points, r_curve, link)) {
       if (curve.size() < options.min_hole_points) continue;
       std::size_t claimed = 0;
       for (const Index p : curve)
@@ -661,21 +851,38 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       parallel /= double(boundary.size());
       const float mean_radius = float(radius / double(boundary.size()));
       if (!(mean_radius > 0) || mean_radius > options.max_hole_radius) continue;
-      if (double(inward) < options.min_inward_fraction * double(boundary.size())) continue;
-      // The rim of a gap in a sheet lies in the sheet: its tangent planes agree with the curve's
-      // plane. A ring of boundary points around a limb (or along a crease around a tube) has
-      // its tangent planes across the curve's plane.
-      if (parallel < options.min_rim_parallel) continue;
-      const float coverage = angular_coverage(pts, boundary, fit);
-      if (coverage < options.min_rim_coverage) continue;
-      const float centre_gap = std::sqrt(tree.nearest(fit.center).sq_distance);
-      if (centre_gap < options.min_curve_empty_ratio * mean_radius) continue;
+      const RimCurveEvidence ev =
+          rim_curve_evidence(pts, tree, graph, fan, boundary, fit, spacing.median_kth, found);
+      // The tests, each a property of a gap in one sheet of the surface:
+      // - its rim's open fans face the centre (an open scan's outer border faces away);
+      // - its rim lies in the sheet (tangent planes agree with the curve's plane; a ring of
+      //   false boundary points around a limb or a crease around a tube has them across);
+      // - the rim goes around (angular sectors covered);
+      // - it is empty: the centre is far from every sample and nothing lies well inside;
+      // - it is wide for the sampling there: radius ≥ min_gap_spacings rim spacings (rings of
+      //   9–11 flagged points around locally sparse spots of bunny_closed are 1.3–1.8 wide,
+      //   the punched holes ≥ 2.26);
+      // - its rim is sampled like the surface next to it (the vertex-poor bottom cap of
+      //   bunny_closed, a density fall-off, has sparser rim points: ratio 1.7–2.5 vs 1.2–1.5).
+      const bool accept = double(inward) >= options.min_inward_fraction * double(boundary.size()) &&
+                          parallel >= options.min_rim_parallel &&
+                          ev.coverage >= options.min_rim_coverage &&
+                          ev.centre_gap >= options.min_curve_empty_ratio * mean_radius &&
+                          ev.interior <= options.max_interior_samples &&
+                          mean_radius >= options.min_gap_spacings * ev.rim_spacing &&
+                          ev.spacing_ratio <= options.max_rim_spacing_ratio;
+      if (!accept) {
+        ++diag.rejected_curves;
+        continue;
+      }
+      PlaneFit cfit = fit;
+      cfit.center = ev.centre;
       Hole hole;
-      hole.center = fit.center;
+      hole.center = ev.centre;
       hole.normal = fit.normal;
       hole.radius = mean_radius;
       // No saddle from the fronts: the centre's distance to the samples is the field's value.
-      finish_hole(hole, boundary, fit, coverage, centre_gap, fit.center, false);
+      finish_hole(hole, boundary, cfit, ev.coverage, ev.centre_gap, false);
       for (const Index p : boundary) {
         in_hole[p] = 1;
         in_border[p] = 0;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 #include <vector>
@@ -142,12 +143,12 @@ TEST(DetectHoles, HoleInABumpyPlane) {
   }
 }
 
-// The rim-curve pass (off by default) must tell the outer border, whose open fans face away
-// from its centre, from a hole, whose fans face inward, and must not find holes on a complete
-// surface or count a membrane hole twice.
+// The rim-curve pass must tell the outer border, whose open fans face away from its centre,
+// from a hole, whose fans face inward, and must not find holes on a complete surface or count a
+// membrane hole twice.
 TEST(DetectHoles, RimCurvesTellTheBorderFromAHole) {
   DetectOptions curves;
-  curves.rim_curve_holes = true;
+  curves.rim_curve_holes = true;  // the default, stated: this test is about that pass
   EXPECT_TRUE(detect_holes(test::sample_sphere(6000), curves).holes.empty());
   const PointCloud open = bumpy_plane(0.02f);
   auto r = detect_holes(open, curves);
@@ -160,6 +161,41 @@ TEST(DetectHoles, RimCurvesTellTheBorderFromAHole) {
   ASSERT_EQ(r.holes.size(), 1u);
   EXPECT_EQ(match(r, c, 0.2f), 0);
   EXPECT_GT(r.border.size(), 200u);
+}
+
+// A cap of the sphere sampled 12 times more sparsely than the rest (kept: outlier removal
+// would drop its points and make it a real hole) has a ring of boundary points at its edge,
+// with an inward-facing, closed, wide rim. It is no hole: its samples lie inside the ring. With
+// the emptiness tests loosened the same ring is reported, so these tests are what decide.
+TEST(DetectHoles, SparselySampledCapIsNotAHole) {
+  const PointCloud sphere = test::sample_sphere(20000);
+  std::vector<Index> keep;
+  int in_cap = 0;
+  for (Index i = 0; i < sphere.size(); ++i)
+    if ((sphere.positions[i] - Vec3f(0, 0, 1)).norm() >= 0.4f || in_cap++ % 12 == 0)
+      keep.push_back(i);
+  const PointCloud cloud = select_points(sphere, keep);
+  DetectOptions options;
+  options.remove_outliers = false;
+  auto r = detect_holes(cloud, options);
+  EXPECT_TRUE(r.holes.empty());
+  EXPECT_GE(r.diagnostics.rejected_curves, 1u);
+  options.max_interior_samples = cloud.size();
+  options.min_curve_empty_ratio = 0.0f;
+  r = detect_holes(cloud, options);
+  ASSERT_EQ(r.holes.size(), 1u);
+  EXPECT_EQ(match(r, Vec3f(0, 0, 1), 0.4f), 0);
+}
+
+// Clouds of a handful of points: the kNN graph then holds fewer than 6 neighbours per point,
+// which every per-point spacing must allow for (run under the sanitizers in CI).
+TEST(DetectHoles, TinyCloudsAreHandled) {
+  for (const std::size_t count : {1u, 2u, 5u, 7u, 12u, 40u}) {
+    const PointCloud sphere = test::sample_sphere(count);
+    const auto r = detect_holes(sphere);
+    EXPECT_TRUE(r.holes.empty()) << count;
+    EXPECT_EQ(r.oriented_normals.size(), count);
+  }
 }
 
 TEST(DetectHoles, SameResultWhateverTheThreadCount) {
@@ -193,11 +229,17 @@ TEST(DetectHoles, IndicesReferToTheInputEvenWithOutliers) {
     EXPECT_NEAR(sphere.positions[i].norm(), 1.0f, 0.05f);  // on the sphere, not an outlier
   }
   EXPECT_GE(r.diagnostics.outliers, 1u);
+  // The neighbour-relative test keeps sparse regions but still drops isolated points.
+  DetectOptions relative;
+  relative.outlier_neighbor_ratio = 2.0f;
+  const auto r2 = detect_holes(sphere, relative);
+  ASSERT_EQ(r2.holes.size(), 1u);
+  EXPECT_GE(r2.diagnostics.outliers, 1u);
 }
 
 // bunny_scan's real holes are the loops of its mesh's boundary edges. Not all 5 are found yet
-// (detect_eval prints how many: 2 of 5, docs/detect.md); what is asserted is that what is found
-// is real: at least the two measured holes, each lying on the mesh's boundary, and no border.
+// (detect_eval prints how many: 3 of 5, docs/detect.md); what is asserted is that what is found
+// is real: at least the three measured holes, each lying on the mesh's boundary, and no border.
 TEST(DetectHolesRealData, BunnyScanHolesLieOnItsMeshBoundary) {
   SCANMEND_REQUIRE_DATA(path, "bunny_scan.ply");
   const PointCloud cloud = read_ply(path).cloud;
@@ -217,7 +259,7 @@ TEST(DetectHolesRealData, BunnyScanHolesLieOnItsMeshBoundary) {
     }
   ASSERT_FALSE(rim.empty());
   const KdTree rim_tree(rim);
-  EXPECT_GE(r.holes.size(), 2u);
+  EXPECT_GE(r.holes.size(), 3u);
   EXPECT_LE(r.holes.size(), 5u);
   EXPECT_TRUE(r.border.empty());
   for (const Hole& h : r.holes) {
@@ -229,11 +271,32 @@ TEST(DetectHolesRealData, BunnyScanHolesLieOnItsMeshBoundary) {
 }
 
 TEST(DetectHolesRealData, ClosedModelsHaveNoHoles) {
-  for (const char* name : {"bunny_closed.ply", "rocker_arm.ply"}) {
+  for (const char* name : {"bunny_closed.ply", "armadillo.ply", "rocker_arm.ply"}) {
     SCANMEND_REQUIRE_DATA(path, name);
     const auto r = detect_holes(read_ply(path).cloud);
     EXPECT_EQ(r.holes.size(), 0u) << name;
   }
+}
+
+// bunny_closed's flat bottom is a cap tessellated with few, large triangles. Its few inner
+// vertices score more than twice the cloud's mean neighbour distance and are dropped as
+// outliers, which leaves, as a point set, a ring of boundary points around an empty region; its
+// rim points are sampled about twice as sparsely as the surface next to them (measured
+// 1.74–2.47). The rim-density test rejects it; without it the cap is reported; with the
+// neighbour-relative outlier test its vertices stay and there is no gap at all.
+TEST(DetectHolesRealData, BunnyClosedSparseCapIsNotAHole) {
+  SCANMEND_REQUIRE_DATA(path, "bunny_closed.ply");
+  const PointCloud cloud = read_ply(path).cloud;  // no hole by default: ClosedModelsHaveNoHoles
+  DetectOptions options;
+  options.max_rim_spacing_ratio = std::numeric_limits<float>::infinity();
+  const auto r = detect_holes(cloud, options);
+  ASSERT_GE(r.holes.size(), 1u);
+  for (const Hole& h : r.holes)
+    EXPECT_LT(h.center.y(), -0.4f);  // on the bottom (y from −0.49)
+  options.outlier_neighbor_ratio = 2.0f;
+  const auto kept = detect_holes(cloud, options);
+  EXPECT_TRUE(kept.holes.empty());
+  EXPECT_LT(kept.diagnostics.outliers, r.diagnostics.outliers);
 }
 
 }  // namespace

@@ -179,6 +179,40 @@ TEST(BoundaryCurves, EmstCutSeparatesTwoNearbyRims) {
   EXPECT_EQ(euclidean_mst(pts, all, 0.025f).size(), pts.size() - 2);
 }
 
+// A rim sampled finely on one half (0.01 apart) and coarsely on the other (0.04 apart), as a
+// punched hole's rim is on an unevenly tessellated mesh: the global tolerance (0.025) breaks
+// the coarse half into single points; per-point tolerances of 2.5 local spacings join it.
+TEST(BoundaryCurves, LocalToleranceJoinsACoarselySampledRim) {
+  std::vector<Vec3f> pts;
+  std::vector<float> link;
+  for (int k = 0; k < 94; ++k) {  // the fine half: 0.3 π / 94 ≈ 0.01 apart
+    const float a = std::numbers::pi_v<float> * float(k) / 94.0f;
+    pts.push_back(0.3f * Vec3f(std::cos(a), std::sin(a), 0.0f));
+    link.push_back(2.5f * 0.01f);
+  }
+  for (int k = 0; k < 24; ++k) {  // the coarse half: 0.3 π / 24 ≈ 0.039 apart
+    const float a = std::numbers::pi_v<float> * (1.0f + float(k) / 24.0f);
+    pts.push_back(0.3f * Vec3f(std::cos(a), std::sin(a), 0.0f));
+    link.push_back(2.5f * 0.039f);
+  }
+  std::vector<Index> all(pts.size());
+  for (std::size_t i = 0; i < all.size(); ++i)
+    all[i] = Index(i);
+  EXPECT_GT(separate_boundary_curves(pts, all, 0.025f).size(), 20u);
+  const auto joined = separate_boundary_curves(pts, all, 0.025f, link);
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_EQ(joined[0].size(), pts.size());
+  // Fine tolerances on both sides keep two fine rims 0.05 apart separate.
+  auto two = circle(Vec3f::Zero());
+  const auto second = circle(Vec3f(0.65f, 0.0f, 0.0f));
+  two.insert(two.end(), second.begin(), second.end());
+  std::vector<Index> ids(two.size());
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    ids[i] = Index(i);
+  const std::vector<float> fine(two.size(), 2.5f * 0.01f);
+  EXPECT_EQ(separate_boundary_curves(two, ids, 0.02f, fine).size(), 2u);
+}
+
 TEST(BoundaryCurves, CircleIsOrderedAsAClosedLoop) {
   auto pts = circle(Vec3f(1, 2, 3));
   std::vector<Index> ids;

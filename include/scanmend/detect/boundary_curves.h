@@ -21,6 +21,15 @@ namespace scanmend {
 std::vector<std::vector<Index>> separate_boundary_curves(std::span<const Vec3f> points,
                                                          std::span<const Index> indices, float r);
 
+/// The same with a tolerance that follows the local sampling: points i and j (positions in
+/// `indices`) are joined when closer than max(`r`, (`link_radius[i]` + `link_radius[j]`) / 2).
+/// On unevenly sampled surfaces (coarsely tessellated flat parts of a mesh) a rim's points lie
+/// several global spacings apart, and the global r alone breaks one rim into pieces.
+/// @param link_radius  per entry of `indices`, its local tolerance (world units, ≥ 0)
+std::vector<std::vector<Index>> separate_boundary_curves(std::span<const Vec3f> points,
+                                                         std::span<const Index> indices, float r,
+                                                         std::span<const float> link_radius);
+
 /// The edges (pairs of indices into `points`) of the Euclidean minimum spanning forest of
 /// `indices` restricted to edges not longer than `r` (use +inf for the full EMST; that is
 /// quadratic, so keep the set small). Deterministic: ties broken by index.

@@ -70,10 +70,16 @@ struct DetectOptions {
   /// it runs out into the air from a crease or a thin tip.
   bool require_two_sides = false;
   /// Classify the §5.4 boundary curves no membrane hole claimed (docs/detect.md, "Rim curves"):
-  /// a curve is a hole when its rim coverage, empty centre, in-plane tangents and inward-facing
-  /// fans say so. Off by default: measured, it finds one more real hole of bunny_scan (3 of 5)
-  /// but also the vertex-free bottom cap of bunny_closed and false holes on the punched bunny.
-  bool rim_curve_holes = false;
+  /// a curve is a hole when its rim coverage, empty centre, in-plane tangents, inward-facing
+  /// fans, width and rim density say so. It finds the holes whose membranes are too shallow or
+  /// run into a border's (measured: punched recall 0.667 → 0.778 without noise, bunny_scan 2 →
+  /// 3 of 5), with no false hole on the complete models.
+  bool rim_curve_holes = true;
+  /// §5.4 tolerance of the rim-curve pass in local spacings: boundary points closer than
+  /// max(global r, this × the mean of their 6th-neighbour distances) are one curve. 3 measured
+  /// best (docs/detect.md): 0 (global r only) splits the coarse rims of the rocker arm, 2–2.5
+  /// joined false boundary points into false holes.
+  float curve_link_spacings = 3.0f;
   /// A rim curve is a hole only when at least this fraction of its points have their widest
   /// open-fan gap facing the curve's centre (an outer border's gaps face away from it).
   float min_inward_fraction = 0.65f;
@@ -82,11 +88,27 @@ struct DetectOptions {
   float min_rim_parallel = 0.7f;
   /// min_empty_ratio for rim curves (irregular holes: the centroid may come near the rim).
   float min_curve_empty_ratio = 0.2f;
+  /// A rim curve is a hole only when at most this many samples (other than its own points) lie
+  /// 1.5 rim spacings or more inside its inner rim, near its plane: a hole is empty, a sparsely
+  /// sampled region is not.
+  std::size_t max_interior_samples = 2;
+  /// A rim curve is a hole only when its points are sampled about as densely as the surface
+  /// next to them: median 6th-neighbour distance of the curve ÷ that of its non-boundary kNN
+  /// neighbours at most this. At a gap's edge the ratio is that of a half disc (measured
+  /// 1.19–1.52); a density fall-off (a mesh's sparsely tessellated cap) gives 1.74–2.47.
+  float max_rim_spacing_ratio = 1.6f;
+  /// A rim curve is a hole only when its mean radius is at least this many rim spacings (the
+  /// median 6th-neighbour distance of its points).
+  float min_gap_spacings = 2.0f;
   /// Report the outer border of open scans as a hole too (it is always in `border`).
   bool include_border = false;
   /// Statistical outlier removal (k = 16, 3 σ) before anything else; removed points are never
   /// boundary points.
   bool remove_outliers = true;
+  /// An outlier must also score more than this many times the mean score of its own 16
+  /// neighbours (0: no such test). The samples of a sparsely tessellated region score high
+  /// against the cloud but not against each other; docs/detect.md gives the measured trade-off.
+  float outlier_neighbor_ratio = 0.0f;
   ProgressCallback progress;  ///< stages "spacing", "boundary test", "distance field", "flood"
 };
 
@@ -97,10 +119,10 @@ struct Hole {
   std::vector<Index> boundary;    ///< boundary points ∂Υ, increasing
   std::vector<Index> loop_order;  ///< the same points ordered around the hole (see `closed`)
   bool closed = false;            ///< loop_order goes once around the hole
-  Vec3f center = Vec3f::Zero();   ///< centroid of the boundary points
+  Vec3f center = Vec3f::Zero();   ///< area centroid of the inner rim (docs/detect.md, step 8)
   Vec3f normal = Vec3f::UnitZ();  ///< unit normal of the boundary's best-fit plane, outward
-  float radius = 0;               ///< mean distance of the boundary points to the centre
-  float area = 0;                 ///< area enclosed by loop_order (vector area of the polygon)
+  float radius = 0;  ///< inner radius: 10th percentile of the boundary's distances to the centre
+  float area = 0;    ///< area enclosed by loop_order (vector area of the polygon)
   /// In [0, 1]: rim coverage × agreement of the rim normals with the hole normal × whether the
   /// contours met here from two different sides of the surface.
   float confidence = 0;
@@ -129,6 +151,7 @@ struct DetectDiagnostics {
   std::size_t rejected_empty = 0;      ///< gaps with samples near their centre
   std::size_t border_membranes = 0;    ///< gaps running out to the far space (borders)
   std::size_t curve_holes = 0;         ///< holes found as rim curves, not by a membrane
+  std::size_t rejected_curves = 0;     ///< rim curves examined and found not to bound a hole
   std::size_t oriented_by_labels = 0;  ///< normals oriented directly by inside/outside labels
   double seconds_spacing = 0, seconds_boundary = 0, seconds_field = 0, seconds_flood = 0,
          seconds_holes = 0, seconds_total = 0;
