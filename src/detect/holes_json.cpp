@@ -23,7 +23,7 @@ json file_indices(std::span<const Index> indices, const PointCloud& cloud) {
   return out;
 }
 
-// Largest file vertex index + 1 of the cloud: the "points" a holes.json must agree with.
+// The vertex count of the cloud's file: the "points" a holes.json must agree with.
 std::int64_t file_point_count(const PointCloud& cloud) {
   return cloud.source_point_count();
 }
