@@ -9,7 +9,21 @@ nlohmann::json vec(const Vec3f& v) {
 
 nlohmann::json patch_to_json(const ChosenPatch& p, const PointCloud& cloud) {
   if (!p.used) return nullptr;
-  nlohmann::json j = candidate_to_json(p.candidate, cloud);
+  nlohmann::json j;
+  if (p.rank >= 0) {
+    j = candidate_to_json(p.candidate, cloud);
+  } else {
+    j["region_points"] = p.region_points;
+  }
+  j["rank"] = p.rank;
+  if (!p.adjust.is_identity())
+    j["adjust"] = {{"mirror", p.adjust.mirror},
+                   {"rotate_degrees", p.adjust.rotate_degrees},
+                   {"translate", vec(p.adjust.translate)}};
+  nlohmann::json t = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    t.push_back({p.transform(r, 0), p.transform(r, 1), p.transform(r, 2), p.transform(r, 3)});
+  j["transform"] = t;
   j["icp"] = {{"fitness", p.fitness},
               {"rmse", p.rmse},
               {"color_rmse", p.color_rmse},
@@ -42,6 +56,7 @@ nlohmann::json ranking_to_json(const CandidateRanking& r, int hole_id, const Poi
   return {{"hole", hole_id},
           {"context_radius", r.context_radius},
           {"spacing", r.spacing},
+          {"coarse_cell", r.coarse_cell},
           {"hole_context_points", r.hole_context_points},
           {"centers", r.centers},
           {"evaluated", r.evaluated},

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "scanmend/core/error.h"
+#include "scanmend/select/coarse_cloud.h"
 #include "scanmend/select/region_grow.h"
 #include "scanmend/spatial/spacing.h"
 
@@ -84,11 +85,7 @@ struct Evaluated {
 void grow_ball(const PointCloud& cloud, const KnnGraph& graph, RegionGrower& grower, Index center,
                float radius, std::vector<Index>& out) {
   out.clear();
-  const Vec3f c = cloud.positions[center];
-  const float r2 = radius * radius;
-  const Index seeds[1] = {center};
-  grower.grow(
-      graph, seeds, [&](Index i) { return (cloud.positions[i] - c).squaredNorm() <= r2; }, out);
+  grower.grow_ball(graph, center, cloud.positions, cloud.positions[center], radius, out);
 }
 
 // The compared disc: the points of `ball` within `radius` of the frame's origin in the plane and
@@ -126,8 +123,10 @@ Eigen::Matrix4f candidate_transform(const Candidate& candidate, const LocalFrame
   return t;
 }
 
-CandidateRanking rank_candidates(const PointCloud& cloud, const SelectContext& ctx,
-                                 const HoleRegion& hole, const CandidateOptions& options) {
+namespace {
+
+CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, const HoleRegion& hole,
+                         const CandidateOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = cloud.size();
   SCANMEND_CHECK(cloud.has_normals(), "rank_candidates needs normals");
@@ -489,6 +488,40 @@ CandidateRanking rank_candidates(const PointCloud& cloud, const SelectContext& c
   if (out.color.size() > options.top) out.color.resize(options.top);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report(1);
+  return out;
+}
+
+}  // namespace
+
+CandidateRanking rank_candidates(const PointCloud& cloud, const SelectContext& ctx,
+                                 const HoleRegion& hole, const CandidateOptions& options) {
+  SCANMEND_CHECK(ctx.tree && ctx.tree->size() == cloud.size(),
+                 "rank_candidates needs a kd-tree of the cloud");
+  SCANMEND_CHECK(hole.radius > 0, "hole radius must be positive");
+  const float spacing = ctx.spacing > 0 ? ctx.spacing : estimate_spacing(*ctx.tree).median_kth;
+  const double grow_r = 1.25 * options.context_factor * hole.radius;
+  const double per_patch = std::numbers::pi * grow_r * grow_r / (double(spacing) * spacing);
+  if (options.max_patch_points == 0 || !(spacing > 0) || per_patch <= options.max_patch_points)
+    return rank_on(cloud, ctx, hole, options);
+  // A large hole: rank on one representative per cell of about max_patch_points per patch, and
+  // report input points as centres (the fill copies the full-resolution surface around them).
+  const auto t0 = std::chrono::steady_clock::now();
+  const float cell = float(grow_r * std::sqrt(std::numbers::pi / double(options.max_patch_points)));
+  SCANMEND_CHECK(cloud.has_normals(), "rank_candidates needs normals");
+  const CoarseCloud coarse = coarsen_for_selection(cloud, ctx, cell);
+  HoleRegion ch = hole;
+  ch.boundary.clear();
+  for (Index b : hole.boundary)
+    ch.boundary.push_back(coarse.rep_of[b]);
+  std::sort(ch.boundary.begin(), ch.boundary.end());
+  ch.boundary.erase(std::unique(ch.boundary.begin(), ch.boundary.end()), ch.boundary.end());
+  CandidateRanking out = rank_on(coarse.cloud, coarse.context(), ch, options);
+  for (auto* list : {&out.geometry, &out.color})
+    for (Candidate& c : *list)
+      c.center_index = coarse.source[c.center_index];
+  out.spacing = spacing;
+  out.coarse_cell = cell;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

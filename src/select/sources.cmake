@@ -15,6 +15,7 @@ scanmend_add_module(select
     select/patch_signature.cpp
     select/polar_descriptor.cpp
     select/rank_candidates.cpp
+    select/coarse_cloud.cpp
     select/select_by_curve.cpp
     ${SCANMEND_SELECT_CURVATURE_SOURCES}
   DEPENDS ${SCANMEND_SELECT_DEPENDS})

@@ -8,85 +8,20 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include "fill_scenes.h"
 #include "scanmend/spatial/kd_tree.h"
 #include "support/fixtures.h"
 
 namespace scanmend {
 namespace {
 
-constexpr float kPeriod = 20.f;
-
-// An asymmetric relief repeated on a 20 × 20 lattice (as in the select tests): an elongated
-// bump at 30° and a round one off its axis. Only lattice translations map it onto itself.
-float relief(float x, float y) {
-  const float ax = std::remainder(x - 6.f, kPeriod), ay = std::remainder(y - 7.f, kPeriod);
-  const float c = std::cos(0.5236f), s = std::sin(0.5236f);
-  const float a = c * ax + s * ay, b = -s * ax + c * ay;
-  const float bx = std::remainder(x - 6.f, kPeriod), by = std::remainder(y - 14.f, kPeriod);
-  return 1.5f * std::exp(-(a * a / (2 * 3.5f * 3.5f) + b * b / (2 * 1.8f * 1.8f))) +
-         1.0f * std::exp(-(bx * bx + by * by) / (2 * 2.0f * 2.0f));
-}
-
-// Vertical stripes of period 8: red and blue bands with a sharp edge.
-Vec3f stripes(float x, float /*y*/) {
-  const float t = std::remainder(x, 8.f);
-  return std::abs(t) < 2.f ? Vec3f(0.9f, 0.1f, 0.1f) : Vec3f(0.1f, 0.2f, 0.9f);
-}
-
-/// Punches holes (planar radius `radius` around each centre) into a height field and describes
-/// them as the detector would: rim = the remaining points within 1.2 spacings of the cut,
-/// border = points within 1.5 of the grid's edge.
-struct Punched {
-  PointCloud cloud;
-  HoleDetectionResult holes;
-};
-
-Punched punch(PointCloud cloud, const std::vector<Eigen::Vector2f>& centers, float radius,
-              const std::function<float(float, float)>& h) {
-  std::vector<Index> keep;
-  for (Index i = 0; i < cloud.size(); ++i) {
-    bool inside = false;
-    for (const auto& c : centers)
-      inside = inside ||
-               std::hypot(cloud.positions[i].x() - c.x(), cloud.positions[i].y() - c.y()) < radius;
-    if (!inside) keep.push_back(i);
-  }
-  Punched p;
-  p.cloud = select_points(cloud, keep);
-  const Eigen::AlignedBox3f box = bounding_box(p.cloud);
-  for (std::size_t k = 0; k < centers.size(); ++k) {
-    Hole hole;
-    hole.id = int(k);
-    hole.center = Vec3f(centers[k].x(), centers[k].y(), h(centers[k].x(), centers[k].y()));
-    hole.radius = radius;
-    for (Index i = 0; i < p.cloud.size(); ++i)
-      if (std::hypot(p.cloud.positions[i].x() - centers[k].x(),
-                     p.cloud.positions[i].y() - centers[k].y()) < radius + 1.2f)
-        hole.boundary.push_back(i);
-    p.holes.holes.push_back(hole);
-  }
-  for (Index i = 0; i < p.cloud.size(); ++i) {
-    const Vec3f& q = p.cloud.positions[i];
-    if (q.x() < box.min().x() + 1.5f || q.x() > box.max().x() - 1.5f ||
-        q.y() < box.min().y() + 1.5f || q.y() > box.max().y() - 1.5f)
-      p.holes.border.push_back(i);
-  }
-  return p;
-}
-
-float rms_height_error(const PointCloud& added, const std::function<float(float, float)>& h) {
-  double sum = 0;
-  for (const Vec3f& p : added.positions)
-    sum += std::pow(p.z() - h(p.x(), p.y()), 2);
-  return float(std::sqrt(sum / std::max<std::size_t>(added.size(), 1)));
-}
-
-float mean_color_error(const PointCloud& added) {
-  double sum = 0;
-  for (std::size_t i = 0; i < added.size(); ++i)
-    sum += (added.colors[i] - stripes(added.positions[i].x(), added.positions[i].y())).norm();
-  return float(sum / std::max<std::size_t>(added.size(), 1));
-}
+using test::mean_color_error;
+using test::punch;
+using test::Punched;
+using test::relief;
+using test::relief_scene;
+using test::rms_height_error;
+using test::stripes;
 
 /// Median distance from each point of `pts` to its nearest other point of `pts`.
 float median_nn(const std::vector<Vec3f>& pts) {
@@ -99,10 +34,6 @@ float median_nn(const std::vector<Vec3f>& pts) {
   }
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d[d.size() / 2];
-}
-
-Punched relief_scene(const std::vector<Eigen::Vector2f>& centers) {
-  return punch(test::sample_height_field(80, 80, 1.f, relief), centers, 5.f, relief);
 }
 
 TEST(FillHoles, ContextFillReproducesRepeatedRelief) {
@@ -124,6 +55,38 @@ TEST(FillHoles, ContextFillReproducesRepeatedRelief) {
   EXPECT_EQ(ctx.added_hole_id.size(), ctx.added.size());
   EXPECT_EQ(ctx.added.normals.size(), ctx.added.size());
   EXPECT_TRUE(ctx.added.colors.empty());
+}
+
+// The relief on a broad dome centred on the hole: the source, a disc drawn around an exact
+// lattice copy of the hole's relief (26, 27), lacks the dome. The thin-plate displacement puts
+// the copy's detail on the hole's own smooth surface; the paper's harmonic warp can only
+// interpolate the rim's offset and leaves the dome's middle out.
+TEST(FillHoles, ThinPlateDisplacementKeepsTheHolesCurvature) {
+  const auto domed = [](float x, float y) {
+    const float d2 = (x - 46.f) * (x - 46.f) + (y - 47.f) * (y - 47.f);
+    return relief(x, y) + 4.f * std::exp(-d2 / (2 * 10.f * 10.f));
+  };
+  const Punched p =
+      punch(test::sample_height_field(80, 80, 1.f, domed), {{46.f, 47.f}}, 5.f, domed);
+  HoleChoice choice;
+  for (Index i = 0; i < p.cloud.size(); ++i)
+    if (std::hypot(p.cloud.positions[i].x() - 26.f, p.cloud.positions[i].y() - 27.f) < 9.f)
+      choice.geometry.source_region.push_back(i);
+  FillOptions thin, laplace, smooth;
+  thin.choices = laplace.choices = {choice};
+  laplace.geometry_warp = GeometryWarp::Laplace;
+  smooth.method = FillMethod::Smooth;
+  const FillResult rt = fill_holes(p.cloud, p.holes, thin);
+  const FillResult rl = fill_holes(p.cloud, p.holes, laplace);
+  const FillResult rs = fill_holes(p.cloud, p.holes, smooth);
+  ASSERT_EQ(rt.holes[0].method, FillMethod::Context) << rt.holes[0].reason;
+  ASSERT_EQ(rl.holes[0].method, FillMethod::Context) << rl.holes[0].reason;
+  const float et = rms_height_error(rt.added, domed), el = rms_height_error(rl.added, domed),
+              es = rms_height_error(rs.added, domed);
+  std::cout << "relief on a dome, RMS height error: thin-plate " << et << ", Laplace " << el
+            << ", smooth " << es << '\n';
+  EXPECT_LT(et, 0.75f * el);  // measured 0.28 vs 0.43 (the rest is the spline's dome error)
+  EXPECT_LT(et, 0.75f * es);
 }
 
 TEST(FillHoles, NewPointsAtRimDensityAndOffExistingPoints) {

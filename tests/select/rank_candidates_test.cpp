@@ -49,12 +49,17 @@ Outcome judge_relief(const CandidateRanking& r, const HoleRegion& hole) {
   return o;
 }
 
-CandidateRanking rank_relief(float cx, float cy, bool dense, HoleRegion* hole_out = nullptr) {
-  Scene s = test::make_scene(100, 100, 1.f, relief);
+CandidateRanking rank_relief(float cx, float cy, bool dense, HoleRegion* hole_out = nullptr,
+                             std::size_t max_patch_points = CandidateOptions{}.max_patch_points,
+                             float spacing = 1.f) {
+  const int n = int(std::lround(100 / spacing));
+  Scene s = test::make_scene(n, n, spacing, relief);
   HoleRegion hole = test::punch_hole(s, cx, cy, 5.f, 1.5f, relief);
   ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
+  h.ctx.spacing = spacing;
   CandidateOptions opt;
   opt.dense_rerank = dense;
+  opt.max_patch_points = max_patch_points;
   CandidateRanking r = rank_candidates(s.cloud, h.ctx, hole, opt);
   if (hole_out) *hole_out = hole;
   return r;
@@ -85,6 +90,24 @@ TEST(RankCandidates, RepeatedReliefPicksLatticeEquivalentPatchAndRotation) {
             << signature_ok << "/4\n";
   EXPECT_EQ(dense_ok, 4);
   EXPECT_LT(signature_ok, dense_ok);
+}
+
+// A hole large against the spacing is ranked on a coarse copy of the cloud (coarse_cloud.h).
+// Forced here on the relief sampled at spacing 0.5 (40,000 points) with 500 points per patch: a
+// coarse cell of 0.79 (1.6 spacings). The choice must still be lattice-equivalent and turned.
+TEST(RankCandidates, CoarseRankingOfALargeHoleStillFindsTheRelief) {
+  const float holes[2][2] = {{47, 52}, {55, 30}};
+  for (const auto& c : holes) {
+    HoleRegion hole;
+    const CandidateRanking r = rank_relief(c[0], c[1], true, &hole, 500, 0.5f);
+    EXPECT_GT(r.coarse_cell, 0.7f);
+    const Outcome o = judge_relief(r, hole);
+    std::cout << "coarse ranking, hole (" << c[0] << ", " << c[1] << "): offset " << o.offset
+              << " angle " << o.angle << " (cell " << r.coarse_cell << ", " << r.centers
+              << " centres)\n";
+    EXPECT_TRUE(o.ok) << "offset " << o.offset << ", angle " << o.angle;
+  }
+  EXPECT_EQ(rank_relief(47, 52, false, nullptr, 0).coarse_cell, 0.f);
 }
 
 // Stripes with an asymmetric profile, at 20°: the chosen colour patch, mapped onto the hole,

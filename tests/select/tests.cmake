@@ -6,4 +6,5 @@ scanmend_add_test(select_test
     select/signature_test.cpp
     select/rank_candidates_test.cpp
     select/select_by_curve_test.cpp
+    select/coarse_cloud_test.cpp
   DEPENDS scanmend_select OpenMP::OpenMP_CXX)

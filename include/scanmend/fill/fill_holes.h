@@ -11,54 +11,27 @@
 #include <string>
 #include <vector>
 
-#include "scanmend/align/icp.h"
+#include <Eigen/Core>
+
 #include "scanmend/core/point_cloud.h"
-#include "scanmend/core/progress.h"
 #include "scanmend/detect/detect_holes.h"
+#include "scanmend/fill/fill_options.h"
+#include "scanmend/fill/fill_preparation.h"
+#include "scanmend/fill/hole_choice.h"
 #include "scanmend/select/rank_candidates.h"
 
 namespace scanmend {
 
-enum class FillMethod {
-  Context,  ///< copy, align, warp a similar patch (§6); smooth fallback when none is similar
-  Smooth,   ///< thin-plate spline height and harmonic colour only
-};
-
-/// "context" or "smooth".
-const char* fill_method_name(FillMethod method);
-
-struct FillOptions {
-  FillMethod method = FillMethod::Context;
-  /// Ids of the holes to fill (HoleDetectionResult::holes[i].id); empty fills all.
-  std::vector<int> ids;
-  CandidateOptions candidates;  ///< patch selection (its `progress` is ignored)
-  /// ICP of the copied rim band onto the hole's rim band. max_correspondence_distance = inf
-  /// means "pick from the hole": max(2 spacings, hole radius / 4).
-  IcpOptions icp{.max_correspondence_distance = std::numeric_limits<float>::infinity(),
-                 .trim_fraction = 0.9f,
-                 .metric = IcpMetric::PointToPlane,
-                 .convergence = {}};
-  /// Below this candidate score (CandidateRanking's 1 / (1 + dense distance)) the context
-  /// method falls back to the smooth fill for that hole.
-  float min_similarity = 0.0f;
-  /// Width of the rim band (ICP and Dirichlet band) in spacings; at least band_radius_fraction ×
-  /// hole radius, and never beyond the candidate's context disc.
-  float band_spacings = 3.0f;
-  float band_radius_fraction = 0.5f;
-  /// New samples closer than this (× the rim's nearest-neighbour spacing) to an existing point
-  /// are dropped: nothing is stacked on the scan.
-  float min_existing_distance = 0.6f;
-  /// Copied points within this (× spacing) of an existing point are rim band, not fill.
-  float overlap_distance = 0.7f;
-  /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
-  std::size_t max_spline_points = 400;
-  ProgressCallback progress;  ///< stage "fill", one step per hole
-};
-
 /// The source patch used for one channel of one hole.
 struct ChosenPatch {
   bool used = false;
-  Candidate candidate;  ///< centre, rotation, mirror, similarity
+  /// Rank of `candidate` in its channel's list; −1 when the source is a hand-drawn region.
+  int rank = 0;
+  Candidate candidate;            ///< centre, rotation, mirror, similarity (unset for a region)
+  std::size_t region_points = 0;  ///< points of the hand-drawn region (0 for a candidate)
+  PatchAdjustment adjust;         ///< the user's adjustment applied after the alignment
+  /// Source → placed: initial alignment, refinement, then the adjustment.
+  Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();
   /// Registration of the copied rim band onto the hole's band (ICP for geometry, coloured ICP
   /// for colour).
   double fitness = 0, rmse = 0, color_rmse = 0;
@@ -96,8 +69,14 @@ struct FillResult {
 ///                   missing oriented normals are estimated)
 /// Holes are filled independently from the input (never from each other's new points), in the
 /// order of `holes.holes`. Deterministic whatever the thread count.
+/// Equal, bit for bit, to fill_holes(*prepare_fill(cloud, holes, options), options).
+/// Throws PreconditionError for ids or choices that name no hole, and for choices out of range
+/// (a candidate rank beyond the channel's list, a region index ≥ #P, a region of < 3 points).
 FillResult fill_holes(const PointCloud& cloud, const HoleDetectionResult& holes,
                       const FillOptions& options = {});
+
+/// Fills the holes of a prepared cloud (fill_preparation.h), reusing its cached rankings.
+FillResult fill_holes(const FillPreparation& prep, const FillOptions& options);
 
 /// The repaired cloud: `input` unchanged and in order, then `fill.added`, with an Int32 field
 /// `hole_id` (−1 for input points). New points keep their normals (input points without normals

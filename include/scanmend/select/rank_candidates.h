@@ -69,6 +69,10 @@ struct CandidateOptions {
   std::array<float, 9> color_weights{1, 1, 1, 1, 1, 1, 1, 1, 1};  ///< w_j for g1–g9
   float sensitivity = 2.0f;                                       ///< r of Eq. 8
   PolarCompareOptions compare;
+  /// When a patch would hold more points than this (π (1.25 R)² / spacing²), the ranking runs
+  /// on a coarse copy of the cloud (coarse_cloud.h) with about this many points per patch, so
+  /// that its cost does not grow with the hole's size in spacings; 0 never coarsens.
+  std::size_t max_patch_points = 1000;
   ProgressCallback progress;  ///< stage "select candidates"
 };
 
@@ -105,6 +109,9 @@ struct CandidateRanking {
   std::size_t rejected_sparse = 0;    ///< too few points (border, thin part)
   std::size_t rejected_fold = 0;      ///< poor plane fit or a normal turning away
   std::size_t evaluated = 0;          ///< candidates compared
+  /// The coarse sampling the ranking ran on (CandidateOptions::max_patch_points), 0 = none.
+  /// Candidate centres are input points either way; patch_points then counts coarse points.
+  float coarse_cell = 0;
   double seconds = 0;
 };
 

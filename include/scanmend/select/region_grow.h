@@ -26,6 +26,12 @@ class RegionGrower {
   void grow(const KnnGraph& graph, std::span<const Index> seeds,
             const std::function<bool(Index)>& accept, std::vector<Index>& out);
 
+  /// grow() from one seed with accept(i) = |positions[i] − center|² ≤ radius² (the selector's
+  /// patch ball), without the std::function call per visited point: the same points in the
+  /// same order.
+  void grow_ball(const KnnGraph& graph, Index seed, std::span<const Vec3f> positions,
+                 const Vec3f& center, float radius, std::vector<Index>& out);
+
  private:
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;

@@ -1,0 +1,67 @@
+#pragma once
+// The options of the hole-filling pipeline (fill_holes.h), including the user's per-hole choices
+// (hole_choice.h).
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "scanmend/align/icp.h"
+#include "scanmend/core/progress.h"
+#include "scanmend/fill/hole_choice.h"
+#include "scanmend/select/rank_candidates.h"
+
+namespace scanmend {
+
+/// How the copied patch's shape is bent to meet the rim (docs/fill.md, step 5).
+enum class GeometryWarp {
+  /// Thin-plate: the copy's own smooth surface (a thin-plate spline of its rim band) is replaced
+  /// by the hole's, so only the copy's detail is pasted. Carries a curvature difference between
+  /// source and hole across the whole hole.
+  ThinPlate,
+  /// The paper's Laplace warp (§6.2–6.3): a harmonic displacement from the rim. Cannot bend the
+  /// middle of the hole (a harmonic function has no interior extremum).
+  Laplace,
+};
+
+struct FillOptions {
+  FillMethod method = FillMethod::Context;
+  /// Ids of the holes to fill (HoleDetectionResult::holes[i].id); empty fills all.
+  std::vector<int> ids;
+  /// The user's choices, at most one per hole id (a hole id without a hole, or given twice, is a
+  /// PreconditionError). Holes without a choice are filled automatically. A choice for a hole
+  /// that `ids` leaves out is ignored. On a cloud without colours the colour choice is ignored.
+  std::vector<HoleChoice> choices;
+  CandidateOptions candidates;  ///< patch selection (its `progress` is ignored)
+  /// ICP of the copied rim band onto the hole's rim band. max_correspondence_distance = inf
+  /// means "pick from the hole": max(2 spacings, hole radius / 4).
+  IcpOptions icp{.max_correspondence_distance = std::numeric_limits<float>::infinity(),
+                 .trim_fraction = 0.9f,
+                 .metric = IcpMetric::PointToPlane,
+                 .convergence = {}};
+  /// Below this candidate score (CandidateRanking's 1 / (1 + dense distance)) the context
+  /// method falls back to the smooth fill for that hole. Only the automatic choice is tested: a
+  /// hole whose geometry the user chose (another rank, a region, an adjustment) is copied.
+  float min_similarity = 0.0f;
+  /// Width of the rim band (ICP and Dirichlet band) in spacings; at least band_radius_fraction ×
+  /// hole radius, and never beyond the candidate's context disc.
+  float band_spacings = 3.0f;
+  float band_radius_fraction = 0.5f;
+  /// New samples closer than this (× the rim's nearest-neighbour spacing) to an existing point
+  /// are dropped: nothing is stacked on the scan.
+  float min_existing_distance = 0.6f;
+  /// Copied points within this (× spacing) of an existing point are rim band, not fill.
+  float overlap_distance = 0.7f;
+  GeometryWarp geometry_warp = GeometryWarp::ThinPlate;
+  /// Below this score of the best colour candidate (1 / (1 + dense colour distance over the rim
+  /// annulus)) the colour is not copied but interpolated harmonically from the rim, as in the
+  /// smooth fill: a texture that does not continue anywhere else on the model is better
+  /// guessed smooth than copied from a place that does not match (measured, docs/fill.md).
+  /// Only the automatic colour choice is gated; 0 always copies.
+  float min_color_similarity = 0.7f;
+  /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
+  std::size_t max_spline_points = 400;
+  ProgressCallback progress;  ///< stage "fill", one step per hole
+};
+
+}  // namespace scanmend

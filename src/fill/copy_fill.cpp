@@ -1,0 +1,153 @@
+// The copied patch glued into the hole (paper §6.2–6.3) and read at the hole's samples.
+#include <cmath>
+
+#include "fill_internal.h"
+#include "scanmend/align/rigid_transform.h"
+#include "scanmend/fill/laplace_warp.h"
+
+namespace scanmend::fill_detail {
+namespace {
+
+/// The warped copy read at each sample: inverse-distance (squared) average of its 6 nearest
+/// copied points in the hole's plane (docs/fill.md, step 7); samples the copy does not reach
+/// stay uncovered.
+void interpolate(const HoleSetup& h, std::span<const Vec3f> warped, std::span<const Vec3f> nrm,
+                 std::span<const Vec3f> colors, std::vector<SampleValue>& values) {
+  const LocalFrame& frame = h.frame;
+  const float a = h.sample_spacing;
+  const bool colored = !colors.empty();
+  std::vector<Vec3f> flat(warped.size()), wl(warped.size());
+  for (std::size_t i = 0; i < warped.size(); ++i) {
+    wl[i] = frame.to_local(warped[i]);
+    flat[i] = Vec3f(wl[i].x(), wl[i].y(), 0.f);
+  }
+  const KdTree flat_tree(flat);
+  std::vector<Neighbor> nb;
+  for (std::size_t k = 0; k < h.samples.size(); ++k) {
+    const Vec3f q(h.samples[k].x(), h.samples[k].y(), 0.f);
+    flat_tree.knn(q, 6, nb);
+    SampleValue& v = values[k];
+    if (nb.empty()) continue;
+    if (std::sqrt(nb.front().sq_distance) > 2 * a) {
+      v.color = colored ? colors[nb.front().index] : v.color;
+      continue;  // beyond the copy: the smooth surface fills it
+    }
+    double wsum = 0, hh = 0;
+    Eigen::Vector3d n = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
+    for (const Neighbor& m : nb) {
+      const double w = 1.0 / (m.sq_distance + 1e-4 * double(a) * a);
+      wsum += w;
+      hh += w * wl[m.index].z();
+      n += w * nrm[m.index].cast<double>();
+      if (colored) c += w * colors[m.index].cast<double>();
+    }
+    v.h = float(hh / wsum);
+    const Vec3f nw = n.cast<float>();
+    Vec3f nl(nw.dot(frame.u), nw.dot(frame.v), nw.dot(frame.w));
+    if (nl.squaredNorm() == 0) nl = Vec3f::UnitZ();
+    v.normal = nl.normalized();
+    if (colored) v.color = (c / wsum).cast<float>();
+    v.covered = true;
+  }
+}
+
+// The copy's detail over the hole's smooth surface: each copied point's height above the
+// copy's own thin-plate surface (fitted to its band points, where copy and rim overlap) is put
+// above the hole's (h.spline). The displacement T_hole − T_copy is biharmonic, so unlike the
+// harmonic warp it carries a difference of curvature between source and hole into the middle of
+// the hole; on an exact copy it is ~0 and the copy is kept as it is.
+void thin_plate_displace(const HoleSetup& h, std::vector<Vec3f>& pts,
+                         std::span<const Index> band_idx, std::vector<Vec3f>& nrm,
+                         const FillOptions& options) {
+  const LocalFrame& f = h.frame;
+  std::vector<Vec3f> band_local;
+  band_local.reserve(band_idx.size());
+  for (Index b : band_idx)
+    band_local.push_back(f.to_local(pts[b]));
+  const ThinPlateSpline copy_spline =
+      fit_spline(band_local, options.max_spline_points, h.band_outer);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec3f l = f.to_local(pts[i]);
+    const float dz = h.spline.height(l.x(), l.y()) - copy_spline.height(l.x(), l.y());
+    pts[i] = f.to_world(Vec3f(l.x(), l.y(), l.z() + dz));
+    // The height field's gradient changes by that of dz; the normal follows (when the copy's
+    // normal is not edge-on to the plane).
+    const Vec3f n(nrm[i].dot(f.u), nrm[i].dot(f.v), nrm[i].dot(f.w));
+    if (n.z() < 0.1f) continue;
+    const Eigen::Vector2f g = h.spline.gradient(l.x(), l.y()) - copy_spline.gradient(l.x(), l.y());
+    const Vec3f m = Vec3f(n.x() / n.z() - g.x(), n.y() / n.z() - g.y(), 1.f).normalized();
+    nrm[i] = (m.x() * f.u + m.y() * f.v + m.z() * f.w).normalized();
+  }
+}
+
+}  // namespace
+
+bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedPatch& geometry,
+               std::span<const Vec3f> copy_colors, const FillOptions& options, HoleFillReport& rep,
+               std::vector<SampleValue>& values) {
+  const PointCloud& cloud = s.cloud;
+  const bool colored = !copy_colors.empty();
+  const std::vector<Index>& src = geometry.source;
+  std::vector<Vec3f> src_pos(src.size()), src_nrm(src.size());
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    src_pos[i] = cloud.positions[src[i]];
+    src_nrm[i] = cloud.normals[src[i]];
+  }
+  const std::vector<Vec3f> copied = transform_points(geometry.transform, src_pos);
+  const std::vector<Vec3f> copied_nrm = transform_normals(geometry.transform, src_nrm);
+
+  // Band: copied points outside the rim or on existing points; interior: the fill.
+  std::vector<Index> keep, band_idx;
+  std::vector<Vec3f> targets, target_colors;
+  for (std::size_t i = 0; i < copied.size(); ++i) {
+    const Vec3f l = h.frame.to_local(copied[i]);
+    const float rho = std::hypot(l.x(), l.y());
+    if (rho >= h.band_outer) continue;
+    const Neighbor q = h.band_tree->nearest(copied[i]);
+    const bool inside = rho < h.outline->radius(l.x(), l.y());
+    const bool overlaps = std::sqrt(q.sq_distance) < options.overlap_distance * s.spacing;
+    if (!inside || overlaps) {
+      // Dirichlet value (§6.3): the nearest target rim point, along its normal so that the
+      // sampling offset between the two bands does not jitter the warp tangentially.
+      const Vec3f& qp = h.band_pos[q.index];
+      const Vec3f& qn = h.band_nrm[q.index];
+      band_idx.push_back(Index(keep.size()));
+      targets.push_back(copied[i] + (qp - copied[i]).dot(qn) * qn);
+      if (colored) target_colors.push_back(h.band_col[q.index]);
+    }
+    keep.push_back(Index(i));
+  }
+  const std::size_t interior = keep.size() - band_idx.size();
+  if (interior == 0 || band_idx.size() < 3) {
+    rep.reason = "the copied patch does not reach the hole";
+    return false;
+  }
+  std::vector<Vec3f> pts(keep.size()), nrm(keep.size()), cols;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    pts[i] = copied[keep[i]];
+    nrm[i] = copied_nrm[keep[i]];
+  }
+  if (colored) {
+    cols.resize(keep.size());
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      cols[i] = copy_colors[keep[i]];
+  }
+  // The Poisson warp (§6.2–6.3): geometry, then the colour correction.
+  const WarpResult warp = warp_patch(pts, cols, band_idx, targets, target_colors);
+  rep.cg_iterations = warp.geometry.iterations;
+  rep.cg_residual = warp.geometry.residual;
+  rep.color_cg_iterations = warp.color.iterations;
+  rep.color_cg_residual = warp.color.residual;
+  rep.copied_points = keep.size();
+  const std::span<const Vec3f> warped_colors =
+      colored ? std::span<const Vec3f>(warp.colors) : std::span<const Vec3f>();
+  if (options.geometry_warp == GeometryWarp::ThinPlate) {
+    thin_plate_displace(h, pts, band_idx, nrm, options);
+    interpolate(h, pts, nrm, warped_colors, values);
+  } else {
+    interpolate(h, warp.positions, nrm, warped_colors, values);
+  }
+  return true;
+}
+
+}  // namespace scanmend::fill_detail

@@ -1,0 +1,126 @@
+#pragma once
+// Private to the fill pipeline: the shared preparation's members and the named steps of one
+// hole's fill (hole_setup.cpp, place_patch.cpp, copy_fill.cpp), used by fill_holes.cpp and
+// patch_preview.cpp.
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scanmend/fill/fill_holes.h"
+#include "scanmend/fill/fill_preparation.h"
+#include "scanmend/fill/resample.h"
+#include "scanmend/fill/smooth_fill.h"
+#include "scanmend/select/principal_curvatures.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
+
+namespace scanmend {
+
+/// What every hole of one cloud reads: the cloud with oriented normals, its kd-tree, graph,
+/// curvatures and the exclusion mask of rank_candidates; and the per-hole ranking cache.
+struct FillPreparation::Impl {
+  const PointCloud* input = nullptr;
+  const HoleDetectionResult* holes = nullptr;
+  PointCloud cloud;  // positions and colours of the input, oriented unit normals
+  std::unique_ptr<KdTree> tree;
+  KnnGraph graph;
+  PrincipalCurvatures curvatures;
+  std::vector<std::uint8_t> excluded;
+  float spacing = 0;
+  SelectContext ctx;  // points into the members above
+
+  struct CachedRanking {
+    CandidateOptions options;
+    std::shared_ptr<const CandidateRanking> ranking;
+  };
+  mutable std::mutex mutex;
+  mutable std::map<int, CachedRanking> rankings;
+
+  /// The cached ranking of `hole` for `options` (computed and cached when missing or stale).
+  std::shared_ptr<const CandidateRanking> ranking(const Hole& hole,
+                                                  const CandidateOptions& options) const;
+};
+
+namespace fill_detail {
+
+HoleRegion region_of(const Hole& hole, const PointCloud& cloud);
+float median(std::vector<float> v);
+
+/// The points within `radius` of `center` whose normal faces `up` and that are reachable from
+/// `seeds` along kNN-graph edges inside that ball: one sheet, not a fold or a second sheet the
+/// ball cuts through. Increasing.
+std::vector<Index> sheet_component(const FillPreparation::Impl& s, std::span<const Index> seeds,
+                                   const Vec3f& center, float radius, const Vec3f& up);
+
+/// One hole's rim band, frame, outline and new sample positions (docs/fill.md steps 3 and 7).
+struct HoleSetup {
+  const Hole* hole = nullptr;
+  HoleRegion region;
+  float r_max = 0;       // largest centre–rim distance (at least one spacing)
+  Vec3f up;              // the rim's mean normal
+  float band_outer = 0;  // outer radius of the rim band
+  LocalFrame frame;      // the hole's frame (the ranking's hole_frame when there is one)
+  std::vector<Index> band;
+  std::vector<Vec3f> band_pos, band_nrm, band_col, band_local;
+  std::unique_ptr<KdTree> band_tree;  // over band_pos
+  std::optional<RimOutline> outline;
+  float sample_spacing = 0;  // the rim's nearest-neighbour spacing
+  std::vector<Eigen::Vector2f> samples;
+  ThinPlateSpline spline;  // the smooth surface over the band (frame coordinates)
+
+  /// In the rim band's annulus: beyond the outline (+ half a spacing), within band_outer.
+  bool in_band(const Vec3f& world, float spacing) const;
+};
+
+/// The thin-plate spline of at most `max_points` (evenly subsampled) of `local` points.
+ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale);
+
+/// Builds `out` (not movable: band_tree points into band_pos). `ranking` may be null (smooth).
+void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const CandidateRanking* ranking,
+                const FillOptions& options, HoleSetup& out);
+
+/// A source patch placed on the hole: its points and the source → placed transform.
+struct PlacedPatch {
+  std::vector<Index> source;  // input indices, increasing
+  Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();
+  ChosenPatch report;
+};
+
+/// Validates `choice` against the cloud (region indices) and the ranking (rank in range) for
+/// one channel; PreconditionError with a message naming the hole otherwise.
+void check_patch_choice(const PatchChoice& choice, const std::vector<Candidate>& list,
+                        std::size_t cloud_size, int hole_id, const char* channel);
+
+/// The geometry source of `choice` (a ranked candidate or a hand-drawn region) placed on the
+/// hole: initial alignment, ICP on the rim band (§6.1), then the adjustment.
+PlacedPatch place_geometry(const FillPreparation::Impl& s, const HoleSetup& h,
+                           const CandidateRanking& ranking, const PatchChoice& choice,
+                           const FillOptions& options);
+
+/// The colour source likewise, refined by coloured ICP (Eq. 12).
+PlacedPatch place_color(const FillPreparation::Impl& s, const HoleSetup& h,
+                        const CandidateRanking& ranking, const PatchChoice& choice);
+
+/// One sample's interpolated surface: height, normal (frame coordinates) and colour.
+struct SampleValue {
+  float h = 0;
+  Vec3f normal = Vec3f::UnitZ();
+  Vec3f color = Vec3f::Constant(0.5f);
+  bool covered = false;
+};
+
+/// Warps the placed geometry copy onto the rim (§6.2–6.3) with colours `copy_colors` (one per
+/// geometry source point, empty without colour) and interpolates it at the hole's samples.
+/// Returns false (and says why in rep.reason) when the copy does not reach the hole.
+bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedPatch& geometry,
+               std::span<const Vec3f> copy_colors, const FillOptions& options, HoleFillReport& rep,
+               std::vector<SampleValue>& values);
+
+}  // namespace fill_detail
+}  // namespace scanmend

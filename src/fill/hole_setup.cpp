@@ -1,0 +1,127 @@
+// One hole's rim band, frame, outline and sample lattice (docs/fill.md, steps 3 and 7).
+#include <algorithm>
+#include <cmath>
+
+#include "fill_internal.h"
+
+namespace scanmend::fill_detail {
+namespace {
+
+/// Points within `radius` of `center` whose normal faces `up` (the hole's sheet, not a fold or
+/// the far side of a thin part), increasing.
+std::vector<Index> sheet_ball(const FillPreparation::Impl& s, const Vec3f& center, float radius,
+                              const Vec3f& up) {
+  std::vector<Neighbor> nb;
+  s.tree->radius(center, radius, nb);
+  std::vector<Index> out;
+  for (const Neighbor& q : nb)
+    if (s.cloud.normals[q.index].dot(up) > 0.2f) out.push_back(q.index);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+std::vector<Index> sheet_component(const FillPreparation::Impl& s, std::span<const Index> seeds,
+                                   const Vec3f& center, float radius, const Vec3f& up) {
+  const std::vector<Index> ball = sheet_ball(s, center, radius, up);
+  std::vector<char> in_ball(s.cloud.size(), 0), seen(s.cloud.size(), 0);
+  for (Index i : ball)
+    in_ball[i] = 1;
+  std::vector<Index> stack, out;
+  for (Index i : seeds)
+    if (in_ball[i] && !seen[i]) seen[i] = 1, stack.push_back(i);
+  while (!stack.empty()) {
+    const Index i = stack.back();
+    stack.pop_back();
+    out.push_back(i);
+    for (Index j : s.graph.neighbors(i))
+      if (in_ball[j] && !seen[j]) seen[j] = 1, stack.push_back(j);
+  }
+  std::sort(out.begin(), out.end());
+  // Seeds outside the ball (or none on the sheet): keep the plain ball rather than nothing.
+  return out.size() >= 3 ? out : ball;
+}
+
+ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale) {
+  std::vector<Vec3f> pts;
+  const std::size_t stride = local.size() / std::max<std::size_t>(max_points, 1) + 1;
+  for (std::size_t i = 0; i < local.size(); i += stride)
+    pts.push_back(local[i]);
+  return ThinPlateSpline(pts, scale);
+}
+
+bool HoleSetup::in_band(const Vec3f& world, float spacing) const {
+  const Vec3f l = frame.to_local(world);
+  const float rho = std::hypot(l.x(), l.y());
+  return rho >= outline->radius(l.x(), l.y()) + 0.5f * spacing && rho < band_outer;
+}
+
+void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const CandidateRanking* ranking,
+                const FillOptions& options, HoleSetup& h) {
+  const PointCloud& cloud = s.cloud;
+  h.hole = &hole;
+  h.region = region_of(hole, cloud);
+  h.r_max = std::max(h.region.radius, s.spacing);
+  const bool framed = ranking && ranking->hole_context_points >= 10;
+
+  // The hole's plane and rim band.
+  h.up = mean_normal(cloud.normals, hole.boundary);
+  if (h.up.squaredNorm() == 0) h.up = hole.normal;
+  h.up.normalize();
+  h.band_outer =
+      h.r_max + std::max(options.band_spacings * s.spacing, options.band_radius_fraction * h.r_max);
+  if (framed && ranking->context_radius > 0)
+    h.band_outer =
+        std::max(std::min(h.band_outer, ranking->context_radius), h.r_max + 2 * s.spacing);
+  h.band = sheet_component(s, hole.boundary, hole.center, h.band_outer, h.up);
+  if (h.band.size() < 3) h.band = hole.boundary;
+  // The selector's frame is the one its candidate transforms map into; without one (smooth
+  // method, or a context too small to rank), the band's own plane.
+  h.frame = framed ? ranking->hole_frame
+                   : recenter_frame(fit_local_frame(cloud.positions, h.band, h.up), hole.center);
+
+  const std::size_t nb = h.band.size();
+  h.band_pos.resize(nb);
+  h.band_nrm.resize(nb);
+  h.band_local.resize(nb);
+  for (std::size_t i = 0; i < nb; ++i) {
+    h.band_pos[i] = cloud.positions[h.band[i]];
+    h.band_nrm[i] = cloud.normals[h.band[i]];
+    h.band_local[i] = h.frame.to_local(h.band_pos[i]);
+  }
+  if (cloud.has_colors())
+    for (Index i : h.band)
+      h.band_col.push_back(cloud.colors[i]);
+  h.band_tree = std::make_unique<KdTree>(h.band_pos);
+
+  std::vector<Eigen::Vector2f> rim_xy;
+  for (Index i : hole.boundary) {
+    if (cloud.normals[i].dot(h.up) <= 0.2f) continue;
+    const Vec3f l = h.frame.to_local(cloud.positions[i]);
+    rim_xy.emplace_back(l.x(), l.y());
+  }
+  h.outline.emplace(rim_xy, hole.radius > 0 ? hole.radius : h.r_max);
+
+  // The rim's own nearest-neighbour spacing sets the new samples' spacing (§ density).
+  std::vector<float> nn;
+  std::vector<Neighbor> q;
+  for (const Vec3f& p : h.band_pos) {
+    h.band_tree->knn(p, 4, q);
+    for (const Neighbor& m : q)
+      if (m.sq_distance > 0) {
+        nn.push_back(std::sqrt(m.sq_distance));
+        break;
+      }
+  }
+  h.sample_spacing = nn.size() >= 3 ? median(nn) : s.spacing;
+  // No sample lies farther from the centre than the farthest rim point: where the sheet curves
+  // away from the plane, the outline's sectors can open wider than the hole.
+  h.spline = fit_spline(h.band_local, options.max_spline_points, h.band_outer);
+  h.samples.clear();
+  for (const Eigen::Vector2f& p :
+       hex_samples(*h.outline, h.sample_spacing, 0.25f * h.sample_spacing))
+    if (p.norm() < h.r_max) h.samples.push_back(p);
+}
+
+}  // namespace scanmend::fill_detail

@@ -1,0 +1,93 @@
+#pragma once
+// Synthetic scenes of the fill tests: a repeated relief and a striped colour pattern on a height
+// field, with holes punched and described as the detector would describe them.
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "scanmend/detect/detect_holes.h"
+#include "support/fixtures.h"
+
+namespace scanmend::test {
+
+constexpr float kPeriod = 20.f;
+
+// An asymmetric relief repeated on a 20 × 20 lattice (as in the select tests): an elongated
+// bump at 30° and a round one off its axis. Only lattice translations map it onto itself.
+inline float relief(float x, float y) {
+  const float ax = std::remainder(x - 6.f, kPeriod), ay = std::remainder(y - 7.f, kPeriod);
+  const float c = std::cos(0.5236f), s = std::sin(0.5236f);
+  const float a = c * ax + s * ay, b = -s * ax + c * ay;
+  const float bx = std::remainder(x - 6.f, kPeriod), by = std::remainder(y - 14.f, kPeriod);
+  return 1.5f * std::exp(-(a * a / (2 * 3.5f * 3.5f) + b * b / (2 * 1.8f * 1.8f))) +
+         1.0f * std::exp(-(bx * bx + by * by) / (2 * 2.0f * 2.0f));
+}
+
+// Vertical stripes of period 8: red and blue bands with a sharp edge.
+inline Vec3f stripes(float x, float /*y*/) {
+  const float t = std::remainder(x, 8.f);
+  return std::abs(t) < 2.f ? Vec3f(0.9f, 0.1f, 0.1f) : Vec3f(0.1f, 0.2f, 0.9f);
+}
+
+/// Punches holes (planar radius `radius` around each centre) into a height field and describes
+/// them as the detector would: rim = the remaining points within 1.2 spacings of the cut,
+/// border = points within 1.5 of the grid's edge.
+struct Punched {
+  PointCloud cloud;
+  HoleDetectionResult holes;
+};
+
+inline Punched punch(PointCloud cloud, const std::vector<Eigen::Vector2f>& centers, float radius,
+                     const std::function<float(float, float)>& h) {
+  std::vector<Index> keep;
+  for (Index i = 0; i < cloud.size(); ++i) {
+    bool inside = false;
+    for (const auto& c : centers)
+      inside = inside ||
+               std::hypot(cloud.positions[i].x() - c.x(), cloud.positions[i].y() - c.y()) < radius;
+    if (!inside) keep.push_back(i);
+  }
+  Punched p;
+  p.cloud = select_points(cloud, keep);
+  const Eigen::AlignedBox3f box = bounding_box(p.cloud);
+  for (std::size_t k = 0; k < centers.size(); ++k) {
+    Hole hole;
+    hole.id = int(k);
+    hole.center = Vec3f(centers[k].x(), centers[k].y(), h(centers[k].x(), centers[k].y()));
+    hole.radius = radius;
+    for (Index i = 0; i < p.cloud.size(); ++i)
+      if (std::hypot(p.cloud.positions[i].x() - centers[k].x(),
+                     p.cloud.positions[i].y() - centers[k].y()) < radius + 1.2f)
+        hole.boundary.push_back(i);
+    p.holes.holes.push_back(hole);
+  }
+  for (Index i = 0; i < p.cloud.size(); ++i) {
+    const Vec3f& q = p.cloud.positions[i];
+    if (q.x() < box.min().x() + 1.5f || q.x() > box.max().x() - 1.5f ||
+        q.y() < box.min().y() + 1.5f || q.y() > box.max().y() - 1.5f)
+      p.holes.border.push_back(i);
+  }
+  return p;
+}
+
+inline float rms_height_error(const PointCloud& added,
+                              const std::function<float(float, float)>& h) {
+  double sum = 0;
+  for (const Vec3f& p : added.positions)
+    sum += std::pow(p.z() - h(p.x(), p.y()), 2);
+  return float(std::sqrt(sum / std::max<std::size_t>(added.size(), 1)));
+}
+
+inline float mean_color_error(const PointCloud& added) {
+  double sum = 0;
+  for (std::size_t i = 0; i < added.size(); ++i)
+    sum += (added.colors[i] - stripes(added.positions[i].x(), added.positions[i].y())).norm();
+  return float(sum / std::max<std::size_t>(added.size(), 1));
+}
+
+inline Punched relief_scene(const std::vector<Eigen::Vector2f>& centers) {
+  return punch(sample_height_field(80, 80, 1.f, relief), centers, 5.f, relief);
+}
+
+}  // namespace scanmend::test
