@@ -18,7 +18,7 @@ function(scanmend_add_module name)
 endfunction()
 
 # In dependency order. Each module's folder lists its sources in sources.cmake.
-set(SCANMEND_MODULES core io spatial geometry render detect select align fill)
+set(SCANMEND_MODULES core io spatial geometry render detect select align fill serve)
 foreach(module IN LISTS SCANMEND_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
     include(${module}/sources.cmake)

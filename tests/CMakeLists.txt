@@ -19,7 +19,7 @@ function(scanmend_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(module core io spatial geometry render detect select align fill serve cli install)
+foreach(module core io spatial geometry render detect select align fill serve cli e2e install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/tests.cmake)
     include(${module}/tests.cmake)
   endif()

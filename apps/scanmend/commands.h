@@ -18,5 +18,6 @@ Handler add_detect_command(CLI::App& app, Session& session);
 Handler add_render_command(CLI::App& app, Session& session);
 Handler add_fill_command(CLI::App& app, Session& session);
 Handler add_candidates_command(CLI::App& app, Session& session);
+Handler add_serve_command(CLI::App& app, Session& session);
 
 }  // namespace scanmend::cli

@@ -28,6 +28,7 @@ int run(int argc, char** argv) {
   add(add_render_command(app, session));
   add(add_fill_command(app, session));
   add(add_candidates_command(app, session));
+  add(add_serve_command(app, session));
 
   try {
     app.parse(argc, argv);

@@ -56,7 +56,8 @@ TEST(Cli, VersionAndHelp) {
   const CliRun v = run_cli("--version", dir);
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.out.find("scanmend "), std::string::npos);
-  for (const char* cmd : {"info", "convert", "normals", "detect", "render", "fill", "candidates"}) {
+  for (const char* cmd :
+       {"info", "convert", "normals", "detect", "render", "fill", "candidates", "serve"}) {
     const CliRun h = run_cli(std::string(cmd) + " --help", dir);
     EXPECT_EQ(h.code, 0) << cmd;
     EXPECT_NE(h.out.find("Usage"), std::string::npos) << cmd;
