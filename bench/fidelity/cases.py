@@ -41,8 +41,24 @@ class Source:
 
 
 def load_source(data_dir, name):
+    """A model of the data folder with its exact duplicate vertices merged (the first occurrence
+    kept, faces remapped, collapsed faces dropped), as every method would read it: scanmend
+    merges them on reading, and a case's input must be the same point set for everyone."""
     p = plyio.read_ply(os.path.join(data_dir, name + ".ply"))
-    return Source(p.xyz(), p.faces, p.colors(), p.normals())
+    xyz, faces = p.xyz(), p.faces
+    key = np.ascontiguousarray(xyz.astype(np.float32)).view(np.dtype((np.void, 12))).ravel()
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    if len(first) == len(xyz):
+        return Source(xyz, faces, p.colors(), p.normals())
+    keep = np.sort(first)
+    new_of_first = np.full(len(xyz), -1)
+    new_of_first[keep] = np.arange(len(keep))
+    remap = new_of_first[first[inverse]]
+    f = remap[faces] if faces is not None and len(faces) else faces
+    if f is not None and len(f):
+        f = f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])]
+    sub = lambda a: None if a is None else a[keep]  # noqa: E731
+    return Source(xyz[keep], f, sub(p.colors()), sub(p.normals()))
 
 
 def kinect_source(data_dir):
@@ -111,6 +127,26 @@ def punch_holes(src, n_holes, seed, rmin=0.02, rmax=0.07, margin=0.03, tries=300
     if len(holes) < n_holes:
         raise RuntimeError(f"only {len(holes)} of {n_holes} disc-like holes found")
     return holes
+
+
+def half_source(src, side, axis=None):
+    """One half of a source surface, cut at the median along its longest bounding-box axis
+    (side 0: below, 1: above): two scans of the same material for the donor cases. Faces with a
+    vertex on the other side are dropped, so the cut becomes a border holes keep away from."""
+    if axis is None:
+        axis = int(np.argmax(src.xyz.max(0) - src.xyz.min(0)))
+    cut = float(np.median(src.xyz[:, axis]))
+    keep = (src.xyz[:, axis] < cut) if side == 0 else (src.xyz[:, axis] >= cut)
+    index = np.full(src.n, -1)
+    index[keep] = np.arange(int(keep.sum()))
+    faces = index[src.faces[keep[src.faces].all(1)]]
+    sub = lambda a: None if a is None else a[keep]  # noqa: E731
+    return Source(src.xyz[keep], faces, sub(src.rgb), sub(src.nrm))
+
+
+def write_source(path, src, comment):
+    """The whole source as a point set (a donor file)."""
+    plyio.write_ply(path, src.xyz, src.nrm, src.rgb, comment=comment)
 
 
 def _write_off(path, xyz, faces):

@@ -7,12 +7,13 @@ import numpy as np
 
 GROUPS = [("geometry", "punched holes, clean"), ("noise", "punched holes, noise 0.3 s"),
           ("colour", "appearance (colour scans, photo-textured model)"),
-          ("speed", "dragon, 6 punched holes")]
+          ("speed", "dragon, 6 punched holes"),
+          ("donor", "donor scans: holes in one half, the other half as donor")]
 DET_GROUPS = [("geometry", "punched closed models, clean"),
               ("noise", "punched closed models, noise 0.3 s"),
               ("closed", "intact closed models (0 holes)"), ("real", "bunny_scan real holes"),
               ("open", "open scans (border + real holes)")]
-FILL_METHODS = ["scanmend", "poisson", "cgal_fair", "rim_nearest_colour", "rim_mean_colour"]
+FILL_METHODS = ["scanmend", "scanmend_donor", "poisson", "cgal_fair", "rim_nearest_colour", "rim_mean_colour"]
 FILL_COLS = [("dist_mean", "dist/s mean"), ("dist_p95", "dist/s p95"),
              ("coverage_miss", "uncovered"), ("density", "density"), ("detail", "detail"),
              ("color_de", "ΔE"), ("seam_pos", "seam pos/s"), ("seam_pos_ref", "(input)"),

@@ -31,7 +31,8 @@ MODELS = ["bunny_closed", "armadillo", "rocker_arm"]
 SCALING_HOLES = 6  # ball holes punched in each resampled dragon (radius 3 % of the diagonal)
 README_CASE = "bunny_photo_holes"  # the README's before/after picture
 SEEDS = {"bunny_closed": 11, "armadillo": 12, "rocker_arm": 13, "room_fragment_rgb": 14,
-         "kinect_tabletop_rgb": 15, "bunny_photo": 16, "dragon": 17}
+         "kinect_tabletop_rgb": 15, "bunny_photo": 16, "dragon": 17, "dragon/0": 18,
+         "room_fragment_rgb/0": 19}
 
 
 def log(msg):
@@ -55,6 +56,12 @@ def fill_case_specs(quick):
     if not quick:
         specs.append(dict(name="dragon_holes6", source="dragon", kind="speed", noise=0.0,
                           n_holes=6))
+    # Donors (issue 6): holes in one half of a scan, the other half as donor.
+    specs.append(dict(name="dragon_half_donor", source="dragon/0", donor="dragon/1",
+                      kind="donor", noise=0.0, rmin=0.03, rmax=0.05))
+    specs.append(dict(name="room_half_donor", source="room_fragment_rgb/0",
+                      donor="room_fragment_rgb/1", kind="donor", noise=0.0, orient="file",
+                      rmin=0.04, rmax=0.06))
     return specs
 
 
@@ -85,7 +92,10 @@ class Bench:
     def source(self, name):
         if name not in self.sources:
             data = self.a.data
-            if name == "kinect_tabletop_rgb":
+            if "/" in name:  # "model/side": one half of a model (donor cases)
+                model, side = name.split("/")
+                self.sources[name] = cases.half_source(self.source(model), int(side))
+            elif name == "kinect_tabletop_rgb":
                 self.sources[name] = cases.kinect_source(data)
             elif name == "bunny_photo":
                 src = cases.load_source(data, "bunny_closed")
@@ -187,17 +197,25 @@ class Bench:
                 f"dist={fmt(allrow.get('dist_mean'))} cov={fmt(allrow.get('coverage_miss'))} "
                 f"dE={fmt(allrow.get('color_de'))} wall={fmt(r.get('wall_s'))}s")
 
-        # scanmend fill on the true holes (the peers get the same holes)
-        out = os.path.join(rdir, "scanmend_filled.ply")
-        st = os.path.join(rdir, "scanmend_fill_stats.json")
-        r = self.sm("fill", inp, "-o", out, "--holes", holes, "--report",
-                    os.path.join(rdir, "scanmend_fill_report.json"), stats=st, outputs=[out])
-        new = None
-        if r["status"] == "ok":
-            new, problem = read_scanmend_fill(out, in_xyz)
-            if problem:
-                r["status"] = "failed: " + problem
-        add("scanmend", r, new)
+        # scanmend fill on the true holes (the peers get the same holes); donor cases also
+        # with the other half as donor, and no peers (the comparison is input-only vs donor).
+        donor = os.path.join(cdir, "donor.ply") if spec.get("donor") else None
+        for method, extra in [("scanmend", [])] + (
+                [("scanmend_donor", ["--donor", donor])] if donor else []):
+            out = os.path.join(rdir, f"{method}_filled.ply")
+            st = os.path.join(rdir, f"{method}_fill_stats.json")
+            r = self.sm("fill", inp, "-o", out, "--holes", holes, *extra, "--report",
+                        os.path.join(rdir, f"{method}_fill_report.json"), stats=st,
+                        outputs=[out])
+            new = None
+            if r["status"] == "ok":
+                new, problem = read_scanmend_fill(out, in_xyz)
+                if problem:
+                    r["status"] = "failed: " + problem
+            add(method, r, new)
+        if donor:
+            self.results["fill"] += rows
+            return rows
 
         # Screened Poisson
         peers = self.a.peers
@@ -400,6 +418,9 @@ class Bench:
                 noise=spec["noise"], kind=spec["kind"], rmin=spec.get("rmin", 0.02),
                 rmax=spec.get("rmax", 0.07), orient=spec.get("orient", "mesh"),
                 margin=spec.get("margin", 0.03))
+            if spec.get("donor"):
+                cases.write_source(os.path.join(cdir, "donor.ply"), self.source(spec["donor"]),
+                                   f"scanmend benchmark donor {spec['donor']}")
             built[spec["name"]] = (cdir, truth, spec)
             log(f"case {spec['name']} built in {time.perf_counter() - t0:.1f}s "
                 f"({truth['points']} points, s={truth['spacing']:.4g}, holes r/diag="
@@ -425,7 +446,8 @@ class Bench:
             if only in (None, "detect") and spec["kind"] in ("geometry", "noise", "closed", "real",
                                                              "open"):
                 self.detect_case(cdir, truth, name)
-            if only in (None, "fill") and spec["kind"] in ("geometry", "noise", "colour", "speed"):
+            if only in (None, "fill") and spec["kind"] in ("geometry", "noise", "colour", "speed",
+                                                           "donor"):
                 self.fill_case(cdir, truth, spec)
             self.write()
         if only in (None, "fill", "detect") and not a.no_pictures:
