@@ -103,6 +103,20 @@ void check_patch_choice(const PatchChoice& choice, const std::vector<Candidate>&
                      " out of range (" + std::to_string(list.size()) + " candidates)");
 }
 
+namespace {
+
+// Records a registration in the report and keeps its transform, unless it failed (little
+// overlap): then the initial alignment stays.
+void keep_refinement(const RegistrationResult& reg, PlacedPatch& p) {
+  p.report.fitness = reg.fitness;
+  p.report.rmse = reg.inlier_rmse;
+  p.report.color_rmse = reg.color_rmse;
+  p.report.iterations = reg.iterations;
+  if (reg.fitness >= 0.3 && std::isfinite(reg.inlier_rmse)) p.transform = reg.transformation;
+}
+
+}  // namespace
+
 PlacedPatch place_geometry(const FillPreparation::Impl& s, const HoleSetup& h,
                            const CandidateRanking& ranking, const PatchChoice& choice,
                            const FillOptions& options) {
@@ -119,12 +133,7 @@ PlacedPatch place_geometry(const FillPreparation::Impl& s, const HoleSetup& h,
   if (!std::isfinite(io.max_correspondence_distance))
     io.max_correspondence_distance = std::max(2 * s.spacing, 0.25f * h.r_max);
   if (icp_src.size() >= 6) {
-    const RegistrationResult reg = icp(icp_src, *h.band_tree, p.transform, io, h.band_nrm);
-    p.report.fitness = reg.fitness;
-    p.report.rmse = reg.inlier_rmse;
-    p.report.iterations = reg.iterations;
-    // A failed refinement (little overlap) keeps the initial alignment.
-    if (reg.fitness >= 0.3 && std::isfinite(reg.inlier_rmse)) p.transform = reg.transformation;
+    keep_refinement(icp(icp_src, *h.band_tree, p.transform, io, h.band_nrm), p);
   }
   apply_adjustment(h, choice.adjust, p);
   return p;
@@ -146,12 +155,7 @@ PlacedPatch place_color(const FillPreparation::Impl& s, const HoleSetup& h,
     ColoredIcpOptions co;
     co.max_correspondence_distance = std::max(4 * s.spacing, 0.5f * h.r_max);
     co.trim_fraction = 0.9f;
-    const RegistrationResult reg = colored_icp(bs, bc, h.band_pos, h.band_col, p.transform, co);
-    p.report.fitness = reg.fitness;
-    p.report.rmse = reg.inlier_rmse;
-    p.report.color_rmse = reg.color_rmse;
-    p.report.iterations = reg.iterations;
-    if (reg.fitness >= 0.3 && std::isfinite(reg.inlier_rmse)) p.transform = reg.transformation;
+    keep_refinement(colored_icp(bs, bc, h.band_pos, h.band_col, p.transform, co), p);
   }
   apply_adjustment(h, choice.adjust, p);
   return p;

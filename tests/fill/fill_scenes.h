@@ -8,21 +8,9 @@
 
 #include "scanmend/detect/detect_holes.h"
 #include "support/fixtures.h"
+#include "support/relief.h"
 
 namespace scanmend::test {
-
-constexpr float kPeriod = 20.f;
-
-// An asymmetric relief repeated on a 20 × 20 lattice (as in the select tests): an elongated
-// bump at 30° and a round one off its axis. Only lattice translations map it onto itself.
-inline float relief(float x, float y) {
-  const float ax = std::remainder(x - 6.f, kPeriod), ay = std::remainder(y - 7.f, kPeriod);
-  const float c = std::cos(0.5236f), s = std::sin(0.5236f);
-  const float a = c * ax + s * ay, b = -s * ax + c * ay;
-  const float bx = std::remainder(x - 6.f, kPeriod), by = std::remainder(y - 14.f, kPeriod);
-  return 1.5f * std::exp(-(a * a / (2 * 3.5f * 3.5f) + b * b / (2 * 1.8f * 1.8f))) +
-         1.0f * std::exp(-(bx * bx + by * by) / (2 * 2.0f * 2.0f));
-}
 
 // Vertical stripes of period 8: red and blue bands with a sharp edge.
 inline Vec3f stripes(float x, float /*y*/) {
