@@ -144,6 +144,29 @@ def half_source(src, side, axis=None):
     return Source(src.xyz[keep], faces, sub(src.rgb), sub(src.nrm))
 
 
+def rescan_source(src, seed, angle_deg=70.0):
+    """A second scan of the same surface: the mesh resampled (area-weighted, seeded, as many
+    points as it has vertices, colours interpolated barycentrically) and moved to another pose
+    (turned angle_deg about a tilted axis and shifted by two diagonals): the donor that covers
+    the input's holes, as an overlapping scan would."""
+    x, f = src.xyz, src.faces
+    a = 0.5 * np.linalg.norm(np.cross(x[f[:, 1]] - x[f[:, 0]], x[f[:, 2]] - x[f[:, 0]]), axis=1)
+    rng = np.random.default_rng(seed)
+    t = rng.choice(len(f), src.n, p=a / a.sum())
+    r1, r2 = np.sqrt(rng.random(src.n)), rng.random(src.n)
+    w = np.stack([1 - r1, r1 * (1 - r2), r1 * r2], 1)
+    pts = np.einsum("nk,nkd->nd", w, x[f[t]])
+    rgb = None if src.rgb is None else np.einsum("nk,nkd->nd", w, src.rgb[f[t]])
+    axis = np.array([0.3, 1.0, 0.5]) / np.linalg.norm([0.3, 1.0, 0.5])
+    th = np.radians(angle_deg)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    R = np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+    c = pts.mean(0)
+    moved = (pts - c) @ R.T + c + np.array([2.0 * src.diag, 0.5 * src.diag, 0.0])
+    import types
+    return types.SimpleNamespace(xyz=moved, nrm=None, rgb=rgb, n=len(moved))
+
+
 def write_source(path, src, comment):
     """The whole source as a point set (a donor file)."""
     plyio.write_ply(path, src.xyz, src.nrm, src.rgb, comment=comment)

@@ -57,6 +57,13 @@ def fill_case_specs(quick):
         specs.append(dict(name="dragon_holes6", source="dragon", kind="speed", noise=0.0,
                           n_holes=6))
     # Donors (issue 6): holes in one half of a scan, the other half as donor.
+    # ... and holes in a scan whose second, overlapping scan (resampled, another pose) is the
+    # donor: the donor holds the missing surface itself.
+    specs.append(dict(name="bunny_rescan_donor", source="bunny_closed", donor="rescan:bunny_closed",
+                      kind="donor", noise=0.0))
+    specs.append(dict(name="room_rescan_donor", source="room_fragment_rgb",
+                      donor="rescan:room_fragment_rgb", kind="donor", noise=0.0, orient="file",
+                      rmin=0.04, rmax=0.06))
     specs.append(dict(name="dragon_half_donor", source="dragon/0", donor="dragon/1",
                       kind="donor", noise=0.0, rmin=0.03, rmax=0.05))
     specs.append(dict(name="room_half_donor", source="room_fragment_rgb/0",
@@ -92,7 +99,10 @@ class Bench:
     def source(self, name):
         if name not in self.sources:
             data = self.a.data
-            if "/" in name:  # "model/side": one half of a model (donor cases)
+            if name.startswith("rescan:"):  # a second scan of a model, in another pose
+                model = name.split(":", 1)[1]
+                self.sources[name] = cases.rescan_source(self.source(model), SEEDS[model] + 100)
+            elif "/" in name:  # "model/side": one half of a model (donor cases)
                 model, side = name.split("/")
                 self.sources[name] = cases.half_source(self.source(model), int(side))
             elif name == "kinect_tabletop_rgb":
