@@ -44,7 +44,11 @@ class SignalWaiter {
       server->stop();
     });
   }
-  ~SignalWaiter() {
+  ~SignalWaiter() { finish(); }
+  /// Ends the waiting thread. Called once the server's run() has returned and before the server
+  /// is destroyed: the thread may still be inside server->stop().
+  void finish() {
+    if (!thread_.joinable()) return;
     done_ = true;
     pthread_kill(thread_.native_handle(), SIGTERM);  // wakes sigwait if no signal came
     thread_.join();
@@ -90,6 +94,7 @@ int run_serve(ServeArgs& args, Session& session) {
   signals.watch(&server);
   std::cout << "scanmend serve: http://" << kServeHost << ":" << port << "/" << std::endl;
   server.run();
+  signals.finish();
   session.info("scanmend serve: stopped");
   return kOk;
 }
