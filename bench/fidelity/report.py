@@ -8,7 +8,7 @@ import numpy as np
 GROUPS = [("geometry", "punched holes, clean"), ("noise", "punched holes, noise 0.3 s"),
           ("colour", "appearance (colour scans, photo-textured model)"),
           ("speed", "dragon, 6 punched holes"),
-          ("donor", "donor scans: holes in one half, the other half as donor")]
+          ("donor", "donor scans: holes in one scan; a second scan or the other half as donor")]
 DET_GROUPS = [("geometry", "punched closed models, clean"),
               ("noise", "punched closed models, noise 0.3 s"),
               ("closed", "intact closed models (0 holes)"), ("real", "bunny_scan real holes"),
