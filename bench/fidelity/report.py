@@ -13,7 +13,7 @@ DET_GROUPS = [("geometry", "punched closed models, clean"),
               ("noise", "punched closed models, noise 0.3 s"),
               ("closed", "intact closed models (0 holes)"), ("real", "bunny_scan real holes"),
               ("open", "open scans (border + real holes)")]
-FILL_METHODS = ["scanmend", "scanmend_donor", "poisson", "cgal_fair", "rim_nearest_colour", "rim_mean_colour"]
+FILL_METHODS = ["scanmend", "scanmend_smooth", "scanmend_donor", "poisson", "cgal_fair", "rim_nearest_colour", "rim_mean_colour"]
 FILL_COLS = [("dist_mean", "dist/s mean"), ("dist_p95", "dist/s p95"),
              ("coverage_miss", "uncovered"), ("density", "density"), ("detail", "detail"),
              ("color_de", "ΔE"), ("seam_pos", "seam pos/s"), ("seam_pos_ref", "(input)"),
@@ -50,7 +50,7 @@ def peer_info(results):
     info = {}
     for row in results["fill"] + results["detect"]:
         st = row["run"].get("stats") or {}
-        if row["method"] != "scanmend" and row["method"] not in info and st:
+        if not row["method"].startswith("scanmend") and row["method"] not in info and st:
             info[row["method"]] = {"version": st.get("version"), "params": st.get("params")}
     return info
 

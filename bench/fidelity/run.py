@@ -210,8 +210,12 @@ class Bench:
         # scanmend fill on the true holes (the peers get the same holes); donor cases also
         # with the other half as donor, and no peers (the comparison is input-only vs donor).
         donor = os.path.join(cdir, "donor.ply") if spec.get("donor") else None
-        for method, extra in [("scanmend", [])] + (
-                [("scanmend_donor", ["--donor", donor])] if donor else []):
+        # scanmend_smooth is scanmend's own fallback (--method smooth): the gap between it and
+        # "scanmend" is what copying context adds, or costs, on each case.
+        variants = [("scanmend", [])] + (
+            [("scanmend_donor", ["--donor", donor])] if donor else
+            [("scanmend_smooth", ["--method", "smooth"])])
+        for method, extra in variants:
             out = os.path.join(rdir, f"{method}_filled.ply")
             st = os.path.join(rdir, f"{method}_fill_stats.json")
             r = self.sm("fill", inp, "-o", out, "--holes", holes, *extra, "--report",
