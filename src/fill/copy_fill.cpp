@@ -64,6 +64,9 @@ void thin_plate_displace(const HoleSetup& h, std::vector<Vec3f>& pts,
   band_local.reserve(band_idx.size());
   for (Index b : band_idx)
     band_local.push_back(f.to_local(pts[b]));
+  // Over the whole copied band, unlike the hole's spline (near the rim only): the copy comes
+  // from one source disc, and a fit to its near-rim points alone, which may leave sectors of the
+  // annulus empty, swings inside the hole (bunny hole 2: 1.2 → 3-4.8 spacings, docs/fill.md).
   const ThinPlateSpline copy_spline =
       fit_spline(band_local, options.max_spline_points, h.band_outer);
   for (std::size_t i = 0; i < pts.size(); ++i) {

@@ -3,6 +3,7 @@
 // hole's fill (hole_setup.cpp, place_patch.cpp, copy_fill.cpp), used by fill_holes.cpp and
 // patch_preview.cpp.
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -53,10 +54,11 @@ HoleRegion region_of(const Hole& hole, const PointCloud& cloud);
 float median(std::vector<float> v);
 
 /// The points within `radius` of `center` whose normal faces `up` and that are reachable from
-/// `seeds` along kNN-graph edges inside that ball: one sheet, not a fold or a second sheet the
-/// ball cuts through. Increasing.
+/// `seeds` along kNN-graph edges inside that ball by a path no longer than `max_geodesic`: one
+/// sheet, not a fold or a second sheet the ball cuts through. Increasing.
 std::vector<Index> sheet_component(const FillPreparation::Impl& s, std::span<const Index> seeds,
-                                   const Vec3f& center, float radius, const Vec3f& up);
+                                   const Vec3f& center, float radius, const Vec3f& up,
+                                   float max_geodesic = std::numeric_limits<float>::infinity());
 
 /// One hole's rim band, frame, outline and new sample positions (docs/fill.md steps 3 and 7).
 struct HoleSetup {
@@ -72,7 +74,13 @@ struct HoleSetup {
   std::optional<RimOutline> outline;
   float sample_spacing = 0;  // the rim's nearest-neighbour spacing
   std::vector<Eigen::Vector2f> samples;
-  ThinPlateSpline spline;  // the smooth surface over the band (frame coordinates)
+  ThinPlateSpline spline;            // the smooth surface over the band (frame coordinates)
+  std::unique_ptr<KdTree> rim_tree;  // over the hole's boundary points
+  float spline_reach = 0;            // band points this close to the rim fit the splines
+
+  /// The `local` (frame) coordinates of those of `world` within spline_reach of the rim (all of
+  /// them when fewer than 12 are): the points the thin-plate splines are fitted to.
+  std::vector<Vec3f> near_rim(std::span<const Vec3f> world, std::span<const Vec3f> local) const;
 
   /// In the rim band's annulus: beyond the outline (+ half a spacing), within band_outer.
   bool in_band(const Vec3f& world, float spacing) const;

@@ -1,6 +1,9 @@
 // One hole's rim band, frame, outline and sample lattice (docs/fill.md, steps 3 and 7).
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
 
 #include "fill_internal.h"
 
@@ -23,20 +26,34 @@ std::vector<Index> sheet_ball(const FillPreparation::Impl& s, const Vec3f& cente
 }  // namespace
 
 std::vector<Index> sheet_component(const FillPreparation::Impl& s, std::span<const Index> seeds,
-                                   const Vec3f& center, float radius, const Vec3f& up) {
+                                   const Vec3f& center, float radius, const Vec3f& up,
+                                   float max_geodesic) {
   const std::vector<Index> ball = sheet_ball(s, center, radius, up);
-  std::vector<char> in_ball(s.cloud.size(), 0), seen(s.cloud.size(), 0);
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  std::vector<char> in_ball(s.cloud.size(), 0);
+  std::vector<float> dist(s.cloud.size(), inf);
   for (Index i : ball)
     in_ball[i] = 1;
-  std::vector<Index> stack, out;
+  // Dijkstra along kNN-graph edges (Euclidean lengths) inside the ball: a second sheet the ball
+  // cuts through is reachable only over the fold or wall joining it, which is longer than the
+  // band is wide (rocker arm: a parallel face 13 spacings below the rim, joined by a wall).
+  using Item = std::pair<float, Index>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
   for (Index i : seeds)
-    if (in_ball[i] && !seen[i]) seen[i] = 1, stack.push_back(i);
-  while (!stack.empty()) {
-    const Index i = stack.back();
-    stack.pop_back();
+    if (in_ball[i] && dist[i] > 0) dist[i] = 0, heap.emplace(0.f, i);
+  std::vector<Index> out;
+  while (!heap.empty()) {
+    const auto [d, i] = heap.top();
+    heap.pop();
+    if (d > dist[i]) continue;
     out.push_back(i);
-    for (Index j : s.graph.neighbors(i))
-      if (in_ball[j] && !seen[j]) seen[j] = 1, stack.push_back(j);
+    const std::span<const Index> nb = s.graph.neighbors(i);
+    const std::span<const float> sq = s.graph.sq_distances_of(i);
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      const Index j = nb[k];
+      const float dj = d + std::sqrt(sq[k]);
+      if (in_ball[j] && dj <= max_geodesic && dj < dist[j]) dist[j] = dj, heap.emplace(dj, j);
+    }
   }
   std::sort(out.begin(), out.end());
   // Seeds outside the ball (or none on the sheet): keep the plain ball rather than nothing.
@@ -49,6 +66,17 @@ ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points,
   for (std::size_t i = 0; i < local.size(); i += stride)
     pts.push_back(local[i]);
   return ThinPlateSpline(pts, scale);
+}
+
+std::vector<Vec3f> HoleSetup::near_rim(std::span<const Vec3f> world,
+                                       std::span<const Vec3f> local) const {
+  std::vector<Vec3f> out;
+  for (std::size_t i = 0; i < world.size() && rim_tree->size() > 0; ++i)
+    if (rim_tree->nearest(world[i]).sq_distance <= spline_reach * spline_reach)
+      out.push_back(local[i]);
+  // Too few near the rim (a sparse rim): the whole band rather than a degenerate fit.
+  if (out.size() < 12) out.assign(local.begin(), local.end());
+  return out;
 }
 
 bool HoleSetup::in_band(const Vec3f& world, float spacing) const {
@@ -74,7 +102,11 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   if (framed && ranking->context_radius > 0)
     h.band_outer =
         std::max(std::min(h.band_outer, ranking->context_radius), h.r_max + 2 * s.spacing);
-  h.band = sheet_component(s, hole.boundary, hole.center, h.band_outer, h.up);
+  // The band is an annulus on the surface: no farther from the rim along it than the annulus is
+  // wide (with a quarter for the zig-zag of graph paths), plus a spacing for sparse rims.
+  const float inner = hole.radius > 0 ? std::min(hole.radius, h.r_max) : h.r_max;
+  const float band_geodesic = 1.25f * (h.band_outer - inner) + s.spacing;
+  h.band = sheet_component(s, hole.boundary, hole.center, h.band_outer, h.up, band_geodesic);
   if (h.band.size() < 3) h.band = hole.boundary;
   // The selector's frame is the one its candidate transforms map into; without one (smooth
   // method, or a context too small to rank), the band's own plane.
@@ -115,9 +147,18 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
       }
   }
   h.sample_spacing = nn.size() >= 3 ? median(nn) : s.spacing;
+  std::vector<Vec3f> rim_pos;
+  for (Index i : hole.boundary)
+    rim_pos.push_back(cloud.positions[i]);
+  h.rim_tree = std::make_unique<KdTree>(rim_pos);
+  // The smooth surface is fitted near the rim only (FillOptions::spline_band_spacings).
+  const float sb = options.spline_band_spacings;
+  h.spline_reach =
+      sb > 0 ? sb * std::max(s.spacing, h.sample_spacing) : std::numeric_limits<float>::infinity();
+  h.spline =
+      fit_spline(h.near_rim(h.band_pos, h.band_local), options.max_spline_points, h.band_outer);
   // No sample lies farther from the centre than the farthest rim point: where the sheet curves
   // away from the plane, the outline's sectors can open wider than the hole.
-  h.spline = fit_spline(h.band_local, options.max_spline_points, h.band_outer);
   h.samples.clear();
   for (const Eigen::Vector2f& p :
        hex_samples(*h.outline, h.sample_spacing, 0.25f * h.sample_spacing))

@@ -71,7 +71,8 @@ PlacedPatch initial_placement(const FillPreparation::Impl& s, const HoleSetup& h
   const Candidate& c = list[std::size_t(choice.candidate_rank)];
   p.report = chosen(c, choice.candidate_rank);
   const Index seed[1] = {c.center_index};
-  p.source = sheet_component(s, seed, c.center, h.band_outer, c.frame.w);
+  // Geodesic limit: the disc's radius with room for curvature and the zig-zag of graph paths.
+  p.source = sheet_component(s, seed, c.center, h.band_outer, c.frame.w, 1.4f * h.band_outer);
   p.transform = candidate_transform(c, h.frame);
   return p;
 }

@@ -89,6 +89,49 @@ TEST(FillHoles, ThinPlateDisplacementKeepsTheHolesCurvature) {
   EXPECT_LT(et, 0.75f * es);
 }
 
+/// A flat top (z = 0, x ≤ edge_x) with a sharp edge into a slope of 4 (76°) down, sampled at
+/// unit spacing along the surface, every other row shifted by half a spacing (so that in the
+/// plane the slope's samples crowd together and zig-zag, as a mesh's vertices on the rocker
+/// arm's edges do).
+PointCloud flat_top_with_edge(float& edge_x) {
+  edge_x = 53.f;
+  const float slope = 4.f, step = 1.f / std::sqrt(1 + slope * slope);
+  PointCloud c;
+  const Vec3f up = Vec3f::UnitZ(), down = Vec3f(slope, 0.f, 1.f).normalized();
+  for (int y = 0; y < 60; ++y) {
+    const float shift = (y & 1) ? 0.5f : 0.f;
+    for (int i = 0; float(i) + shift <= edge_x; ++i)
+      c.positions.emplace_back(float(i) + shift, float(y), 0.f), c.normals.push_back(up);
+    for (int k = 0; k < 10; ++k) {
+      const float dx = (float(k) + 1.f - shift) * step;
+      c.positions.emplace_back(edge_x + dx, float(y), -slope * dx), c.normals.push_back(down);
+    }
+  }
+  return c;
+}
+
+// A flat hole whose rim band runs over that edge (the rocker arm's holes next to an
+// edge). Fitted to the whole band, the nearly interpolating spline bends with the edge into the
+// hole; fitted near the rim (the default), it stays flat.
+TEST(FillHoles, SmoothSurfaceIsFittedNearTheRimNotOverAnEdge) {
+  float edge_x = 0;
+  const PointCloud cloud = flat_top_with_edge(edge_x);
+  const auto flat = [](float, float) { return 0.f; };
+  const Punched p = punch(cloud, {{edge_x - 8.5f, 30.f}}, 8.f, flat);
+  FillOptions near_rim, whole_band;
+  near_rim.method = whole_band.method = FillMethod::Smooth;
+  whole_band.spline_band_spacings = 0;
+  const FillResult rn = fill_holes(p.cloud, p.holes, near_rim);
+  const FillResult rw = fill_holes(p.cloud, p.holes, whole_band);
+  ASSERT_GT(rn.added.size(), 50u);
+  ASSERT_GT(rw.added.size(), 50u);
+  const float en = rms_height_error(rn.added, flat), ew = rms_height_error(rw.added, flat);
+  std::cout << "flat hole next to an edge, RMS height error: near the rim " << en << ", whole band "
+            << ew << '\n';
+  EXPECT_LT(en, 0.25f);  // measured 0.16 vs 0.59
+  EXPECT_LT(en, 0.5f * ew);
+}
+
 TEST(FillHoles, NewPointsAtRimDensityAndOffExistingPoints) {
   const Punched p = relief_scene({{46.f, 47.f}});
   for (FillMethod m : {FillMethod::Context, FillMethod::Smooth}) {

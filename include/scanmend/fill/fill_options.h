@@ -59,6 +59,12 @@ struct FillOptions {
   /// guessed smooth than copied from a place that does not match (measured, docs/fill.md).
   /// Only the automatic colour choice is gated; 0 always copies.
   float min_color_similarity = 0.7f;
+  /// The thin-plate splines (the smooth fill, and the hole's and copy's smooth surfaces of the
+  /// thin-plate warp) are fitted to the band points within this many spacings (the larger of
+  /// the input's and the rim's) of the rim, not the whole band: beyond a fillet or a crease the
+  /// band's far points bend a nearly interpolating spline wildly inside the hole (rocker arm,
+  /// docs/fill.md). 0 or less, or fewer than 12 such points: the whole band.
+  float spline_band_spacings = 3.0f;
   /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
   std::size_t max_spline_points = 400;
   ProgressCallback progress;  ///< stage "fill", one step per hole
