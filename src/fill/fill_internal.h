@@ -67,7 +67,12 @@ struct HoleSetup {
   float r_max = 0;       // largest centre–rim distance (at least one spacing)
   Vec3f up;              // the rim's mean normal
   float band_outer = 0;  // outer radius of the rim band
-  LocalFrame frame;      // the hole's frame (the ranking's hole_frame when there is one)
+  /// The ranking's hole_frame (the band's plane without a ranking): the frame the candidate
+  /// transforms and the user's adjustments map into.
+  LocalFrame select_frame;
+  /// The height-field domain of the fill (outline, samples, splines): the rim band's own plane,
+  /// centred on the hole.
+  LocalFrame frame;
   std::vector<Index> band;
   std::vector<Vec3f> band_pos, band_nrm, band_col, band_local;
   std::unique_ptr<KdTree> band_tree;  // over band_pos

@@ -110,8 +110,18 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   if (h.band.size() < 3) h.band = hole.boundary;
   // The selector's frame is the one its candidate transforms map into; without one (smooth
   // method, or a context too small to rank), the band's own plane.
-  h.frame = framed ? ranking->hole_frame
-                   : recenter_frame(fit_local_frame(cloud.positions, h.band, h.up), hole.center);
+  const LocalFrame band_frame =
+      recenter_frame(fit_local_frame(cloud.positions, h.band, h.up), hole.center);
+  h.select_frame = framed ? ranking->hole_frame : band_frame;
+  // The height field's plane is normal to the rim's mean normal, not the least-squares plane of
+  // a context disc: on a curved hole it keeps the most of the rim facing the plane (punched
+  // models, mean dist/s 0.88 -> 0.78, docs/fill.md).
+  h.frame = band_frame;
+  Vec3f u = band_frame.u - band_frame.u.dot(h.up) * h.up;
+  if (u.norm() < 0.1f) u = band_frame.v - band_frame.v.dot(h.up) * h.up;  // u almost along up
+  h.frame.w = h.up;
+  h.frame.u = u.normalized();
+  h.frame.v = h.up.cross(h.frame.u).normalized();
 
   const std::size_t nb = h.band.size();
   h.band_pos.resize(nb);

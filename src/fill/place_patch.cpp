@@ -73,13 +73,14 @@ PlacedPatch initial_placement(const FillPreparation::Impl& s, const HoleSetup& h
   const Index seed[1] = {c.center_index};
   // Geodesic limit: the disc's radius with room for curvature and the zig-zag of graph paths.
   p.source = sheet_component(s, seed, c.center, h.band_outer, c.frame.w, 1.4f * h.band_outer);
-  p.transform = candidate_transform(c, h.frame);
+  p.transform = candidate_transform(c, h.select_frame);
   return p;
 }
 
 void apply_adjustment(const HoleSetup& h, const PatchAdjustment& adjust, PlacedPatch& p) {
   p.report.adjust = adjust;
-  if (!adjust.is_identity()) p.transform = adjustment_transform(h.frame, adjust) * p.transform;
+  if (!adjust.is_identity())
+    p.transform = adjustment_transform(h.select_frame, adjust) * p.transform;
   p.report.transform = p.transform;
 }
 
