@@ -1,5 +1,9 @@
 // The copied patch glued into the hole (paper §6.2–6.3) and read at the hole's samples.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
+#include <sstream>
 
 #include "fill_internal.h"
 #include "scanmend/align/rigid_transform.h"
@@ -83,6 +87,21 @@ void thin_plate_displace(const HoleSetup& h, std::vector<Vec3f>& pts,
   }
 }
 
+constexpr int kBandSectors = 24, kMinBandSectors = 18;
+
+/// In how many of kBandSectors directions around the hole's centre (in its plane) the copy's band
+/// points `band_idx` (into `keep`, into `copied`) lie.
+int band_sectors(const HoleSetup& h, std::span<const Vec3f> copied, std::span<const Index> keep,
+                 std::span<const Index> band_idx) {
+  std::array<char, kBandSectors> hit{};
+  for (Index b : band_idx) {
+    const Vec3f l = h.frame.to_local(copied[keep[b]]);
+    const float a = std::atan2(l.y(), l.x()) + std::numbers::pi_v<float>;
+    hit[std::min(kBandSectors - 1, int(a / (2 * std::numbers::pi_v<float>)*kBandSectors))] = 1;
+  }
+  return int(std::count(hit.begin(), hit.end(), 1));
+}
+
 }  // namespace
 
 bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedPatch& geometry,
@@ -123,6 +142,17 @@ bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedP
   const std::size_t interior = keep.size() - band_idx.size();
   if (interior == 0 || band_idx.size() < 3) {
     rep.reason = "the copied patch does not reach the hole";
+    return false;
+  }
+  // The copy's smooth surface (its thin-plate spline) is fitted to its band points: when these
+  // lie on one side of the hole only, the spline extrapolates across the hole and the
+  // displacement T_hole − T_copy explodes (dragon donor, hole 1: p95 157 spacings).
+  const int covered = band_sectors(h, copied, keep, band_idx);
+  if (options.geometry_warp == GeometryWarp::ThinPlate && covered < kMinBandSectors) {
+    std::ostringstream why;
+    why << "the copied patch's rim band surrounds the hole in only " << covered << " of "
+        << kBandSectors << " directions";
+    rep.reason = why.str();
     return false;
   }
   std::vector<Vec3f> pts(keep.size()), nrm(keep.size()), cols;
