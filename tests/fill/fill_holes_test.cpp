@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -130,6 +131,29 @@ TEST(FillHoles, SmoothSurfaceIsFittedNearTheRimNotOverAnEdge) {
             << ew << '\n';
   EXPECT_LT(en, 0.25f);  // measured 0.16 vs 0.59
   EXPECT_LT(en, 0.5f * ew);
+}
+
+// A copy whose rim band lies on one side of the hole only (here a hand-drawn half disc): its
+// thin-plate spline would extrapolate across the hole, so the hole is filled smoothly instead,
+// and the report says why.
+TEST(FillHoles, CopyWhoseBandDoesNotSurroundTheHoleFallsBackToSmooth) {
+  const Punched p = relief_scene({{46.f, 47.f}});
+  HoleChoice half, whole;
+  for (Index i = 0; i < p.cloud.size(); ++i) {
+    const float dx = p.cloud.positions[i].x() - 26.f, dy = p.cloud.positions[i].y() - 27.f;
+    if (std::hypot(dx, dy) >= 9.f) continue;
+    whole.geometry.source_region.push_back(i);
+    if (dx < -1.f) half.geometry.source_region.push_back(i);
+  }
+  FillOptions opt_half, opt_whole;
+  opt_half.choices = {half};
+  opt_whole.choices = {whole};
+  const FillResult rh = fill_holes(p.cloud, p.holes, opt_half);
+  const FillResult rw = fill_holes(p.cloud, p.holes, opt_whole);
+  EXPECT_EQ(rw.holes[0].method, FillMethod::Context) << rw.holes[0].reason;
+  EXPECT_EQ(rh.holes[0].method, FillMethod::Smooth) << rh.holes[0].reason;
+  EXPECT_NE(rh.holes[0].reason.find("directions"), std::string::npos) << rh.holes[0].reason;
+  EXPECT_GT(rh.added.size(), 50u);
 }
 
 TEST(FillHoles, NewPointsAtRimDensityAndOffExistingPoints) {
