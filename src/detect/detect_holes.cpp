@@ -167,6 +167,33 @@ InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const
   return rim;
 }
 
+// Height above the rim's plane of the surface missing from a hole, at `center` (in that plane):
+// the paraboloid z = k ρ² continuing the rim's tangent planes across the gap. A rim point at
+// distance ρ whose surface rises towards the centre with slope m implies k = m / (2ρ), i.e. a
+// height m ρ / 2 at the centre; the median over the rim is robust to stray points. On a curved
+// surface the rim's plane cuts the missing cap's chord, 0.25–0.45 radii from the cap itself
+// (measured on the benchmark's punched holes, whose centres lie on the removed surface).
+float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
+                 std::span<const Index> ids, const PlaneFit& fit, const Vec3f& center) {
+  std::vector<float> heights;
+  heights.reserve(ids.size());
+  for (const Index p : ids) {
+    Vec3f ni = normals[p];
+    const float up = ni.dot(fit.normal);
+    if (up < 0) ni = -ni;
+    Vec3f radial = center - pts[p];
+    radial -= radial.dot(fit.normal) * fit.normal;
+    const float rho = radial.norm();
+    if (!(rho > 0)) continue;
+    // dz/dρ towards the centre; steep tangents (|n_i · n| < 0.3) are capped there.
+    const float slope = -ni.dot(radial / rho) / std::max(std::abs(up), 0.3f);
+    heights.push_back(0.5f * slope * rho);
+  }
+  if (heights.empty()) return 0.0f;
+  std::nth_element(heights.begin(), heights.begin() + long(heights.size() / 2), heights.end());
+  return heights[heights.size() / 2];
+}
+
 // A point's local sampling spacing: the distance to its 6th neighbour (the k-th when the graph
 // holds fewer), the same rank as the global spacing s6.
 float local_spacing(const KnnGraph& graph, Index p) {
@@ -720,7 +747,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     {
       InnerRim ir = inner_rim(pts, boundary, fit, hole.center);
       ir = inner_rim(pts, boundary, fit, ir.centroid);
-      hole.center = ir.centroid;
+      hole.center =
+          ir.centroid + cap_height(pts, fan.normals, boundary, fit, ir.centroid) * fit.normal;
     }
     // The radius is the gap's inner radius: the 10th percentile of the boundary's distances to
     // the centre (the open-fan test also keeps a second row of points behind the rim).
@@ -731,6 +759,13 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       std::nth_element(dists.begin(), dists.begin() + long(dists.size() / 10), dists.end());
       hole.radius = dists[dists.size() / 10];
     }
+  };
+  // Fraction of a rim's points whose widest open-fan gap faces `centre`.
+  auto inward_fraction = [&](const std::vector<Index>& rim, const Vec3f& centre) {
+    std::size_t inward = 0;
+    for (const Index p : rim)
+      if (fan.gap_direction[p].dot(centre - pts[p]) > 0) ++inward;
+    return rim.empty() ? 0.0f : float(inward) / float(rim.size());
   };
   std::vector<char> in_border(n, 0);
   std::vector<Hole> holes;
@@ -772,13 +807,19 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       ++diag.rejected_small;
       continue;
     }
-    if (far) {
+    const PlaneFit fit = fit_plane(pts, boundary);
+    // A membrane that runs out of the band is a border only when its rim faces away from the
+    // rim's centre, as an open scan's outer border does; a hole's rim faces its centre however
+    // far its membrane runs (a large hole, or one next to a sharp edge whose tangent wedge
+    // reaches into the air). A closed surface has no border at all.
+    if (far && inward_fraction(boundary, fit.center) < options.min_inward_fraction) {
       ++diag.border_membranes;
       for (const Index p : boundary)
         in_border[p] = 1;
       if (!options.include_border) continue;
+    } else {
+      far = false;
     }
-    const PlaneFit fit = fit_plane(pts, boundary);
     const float coverage = angular_coverage(pts, boundary, fit);
     if (!far && options.require_two_sides && !two_sides) {
       ++diag.rejected_one_sided;
