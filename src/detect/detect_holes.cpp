@@ -7,8 +7,9 @@
 #include <numbers>
 #include <numeric>
 
-#include <Eigen/Eigenvalues>
-
+#include "hole_record.h"
+#include "outliers.h"
+#include "rim_geometry.h"
 #include "scanmend/core/error.h"
 #include "scanmend/detect/boundary_curves.h"
 #include "scanmend/detect/open_fan.h"
@@ -20,9 +21,17 @@
 namespace scanmend {
 namespace {
 
+using detail::angular_coverage;
+using detail::fit_plane;
+using detail::inner_rim;
 using detail::kNoPoint;
 using detail::kOutside;
 using detail::kUnstored;
+using detail::local_spacing;
+using detail::OutlierOptions;
+using detail::PlaneFit;
+using detail::rim_curve_evidence;
+using detail::RimCurveEvidence;
 using detail::SparseGrid;
 using Clock = std::chrono::steady_clock;
 
@@ -64,198 +73,6 @@ struct FloodNodes {
   }
 };
 
-struct PlaneFit {
-  Vec3f center;
-  Vec3f normal;
-  Vec3f u, v;
-};
-
-PlaneFit fit_plane(std::span<const Vec3f> pts, std::span<const Index> ids) {
-  Vec3d mean = Vec3d::Zero();
-  for (const Index i : ids)
-    mean += pts[i].cast<double>();
-  mean /= double(std::max<std::size_t>(1, ids.size()));
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Index i : ids) {
-    const Vec3d d = pts[i].cast<double>() - mean;
-    cov.noalias() += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
-  PlaneFit fit;
-  fit.center = mean.cast<float>();
-  fit.normal = solver.eigenvectors().col(0).cast<float>().normalized();
-  fit.u = solver.eigenvectors().col(2).cast<float>().normalized();
-  fit.v = fit.normal.cross(fit.u);
-  return fit;
-}
-
-// Fraction of 36 angular sectors around `fit.center` in the fitted plane holding a point.
-float angular_coverage(std::span<const Vec3f> pts, std::span<const Index> ids,
-                       const PlaneFit& fit) {
-  constexpr int sectors = 36;
-  char hit[sectors] = {};
-  for (const Index i : ids) {
-    const Vec3f d = pts[i] - fit.center;
-    const float a = std::atan2(d.dot(fit.v), d.dot(fit.u));
-    const int s = int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors);
-    hit[std::clamp(s, 0, sectors - 1)] = 1;
-  }
-  return float(std::count(hit, hit + sectors, 1)) / float(sectors);
-}
-
-// The one of 36 angular sectors holding angle `a` (radians, −π..π).
-int sector_of(float a) {
-  return std::clamp(int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*36), 0,
-                    35);
-}
-
-// The inner rim of a boundary curve around a centre in its plane: in each of 36 angular sectors
-// the point nearest the centre (the open-fan test also keeps second rows behind the rim).
-struct InnerRim {
-  float radius[36] = {};  // per sector; 0 where no point falls
-  int filled = 0;
-  Vec3f centroid = Vec3f::Zero();  // area centroid of the polygon through the inner points
-};
-
-InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit,
-                   const Vec3f& center) {
-  constexpr int sectors = 36;
-  InnerRim rim;
-  int best[sectors];
-  std::fill(best, best + sectors, -1);
-  for (std::size_t j = 0; j < ids.size(); ++j) {
-    const Vec3f d = pts[ids[j]] - center;
-    const float x = d.dot(fit.u), y = d.dot(fit.v);
-    const float a = std::atan2(y, x);
-    const int s =
-        std::clamp(int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors),
-                   0, sectors - 1);
-    const float rho = std::hypot(x, y);
-    if (best[s] < 0 || rho < rim.radius[s]) {
-      best[s] = int(j);
-      rim.radius[s] = rho;
-    }
-  }
-  std::vector<Vec3f> poly;
-  for (int s = 0; s < sectors; ++s)
-    if (best[s] >= 0) poly.push_back(pts[ids[std::size_t(best[s])]]);
-  rim.filled = int(poly.size());
-  if (poly.size() < 3) {
-    rim.centroid = center;
-    return rim;
-  }
-  // Area centroid of the polygon in the plane (a plain mean would lean towards dense sides);
-  // the height above the plane is the polygon points' mean.
-  double area = 0, cx = 0, cy = 0, hz = 0;
-  for (std::size_t j = 0; j < poly.size(); ++j) {
-    const Vec3f a = poly[j] - center, b = poly[(j + 1) % poly.size()] - center;
-    const double ax = a.dot(fit.u), ay = a.dot(fit.v), bx = b.dot(fit.u), by = b.dot(fit.v);
-    const double cross = ax * by - bx * ay;
-    area += cross;
-    cx += (ax + bx) * cross;
-    cy += (ay + by) * cross;
-    hz += a.dot(fit.normal);
-  }
-  if (std::abs(area) < 1e-20) {
-    rim.centroid = center;
-    return rim;
-  }
-  cx /= 3 * area;
-  cy /= 3 * area;
-  hz /= double(poly.size());
-  rim.centroid = center + float(cx) * fit.u + float(cy) * fit.v + float(hz) * fit.normal;
-  return rim;
-}
-
-// Height above the rim's plane of the surface missing from a hole, at `center` (in that plane):
-// the paraboloid z = k ρ² continuing the rim's tangent planes across the gap. A rim point at
-// distance ρ whose surface rises towards the centre with slope m implies k = m / (2ρ), i.e. a
-// height m ρ / 2 at the centre; the median over the rim is robust to stray points. On a curved
-// surface the rim's plane cuts the missing cap's chord, 0.25–0.45 radii from the cap itself
-// (measured on the benchmark's punched holes, whose centres lie on the removed surface).
-float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
-                 std::span<const Index> ids, const PlaneFit& fit, const Vec3f& center) {
-  std::vector<float> heights;
-  heights.reserve(ids.size());
-  for (const Index p : ids) {
-    Vec3f ni = normals[p];
-    const float up = ni.dot(fit.normal);
-    if (up < 0) ni = -ni;
-    Vec3f radial = center - pts[p];
-    radial -= radial.dot(fit.normal) * fit.normal;
-    const float rho = radial.norm();
-    if (!(rho > 0)) continue;
-    // dz/dρ towards the centre; steep tangents (|n_i · n| < 0.3) are capped there.
-    const float slope = -ni.dot(radial / rho) / std::max(std::abs(up), 0.3f);
-    heights.push_back(0.5f * slope * rho);
-  }
-  if (heights.empty()) return 0.0f;
-  std::nth_element(heights.begin(), heights.begin() + long(heights.size() / 2), heights.end());
-  return heights[heights.size() / 2];
-}
-
-// A point's local sampling spacing: the distance to its 6th neighbour (the k-th when the graph
-// holds fewer), the same rank as the global spacing s6.
-float local_spacing(const KnnGraph& graph, Index p) {
-  const auto d2 = graph.sq_distances_of(p);
-  return d2.empty() ? 0.0f : std::sqrt(d2[std::min<std::size_t>(5, d2.size() - 1)]);
-}
-
-// What a §5.4 curve of boundary points says about the gap it may bound (its plane `fit`).
-struct RimCurveEvidence {
-  Vec3f centre = Vec3f::Zero();  // area centroid of the inner rim
-  float coverage = 0;            // angular sectors around the centre holding rim points
-  float centre_gap = 0;          // distance from the centre to the nearest sample
-  std::size_t interior = 0;      // samples well inside the inner rim, near its plane
-  float rim_spacing = 0;         // median 6th-neighbour distance of the rim points
-  float spacing_ratio = 0;       // rim_spacing ÷ that of the ordinary samples next to the rim
-};
-
-RimCurveEvidence rim_curve_evidence(std::span<const Vec3f> pts, const KdTree& tree,
-                                    const KnnGraph& graph, const OpenFanResult& fan,
-                                    const std::vector<Index>& rim, const PlaneFit& fit,
-                                    float spacing, std::vector<Neighbor>& found) {
-  RimCurveEvidence ev;
-  // The centre: the area centroid of the inner rim, refined once around itself (the mean of
-  // the points leans towards the rim's densely flagged side).
-  InnerRim inner = inner_rim(pts, rim, fit, fit.center);
-  inner = inner_rim(pts, rim, fit, inner.centroid);
-  ev.centre = inner.centroid;
-  PlaneFit cfit = fit;
-  cfit.center = ev.centre;
-  ev.coverage = angular_coverage(pts, rim, cfit);
-  ev.centre_gap = std::sqrt(tree.nearest(ev.centre).sq_distance);
-  auto median = [](std::vector<float>& v) {
-    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  std::vector<float> local, around;
-  for (const Index p : rim) {
-    local.push_back(local_spacing(graph, p));
-    for (const Index q : graph.neighbors(p))
-      if (!fan.boundary[q]) around.push_back(local_spacing(graph, q));
-  }
-  ev.rim_spacing = median(local);
-  if (!around.empty()) ev.spacing_ratio = ev.rim_spacing / median(around);
-  // Samples well inside the inner rim (1.5 rim spacings in from it), within a slab around the
-  // rim's plane so that the far side of a curved or thin part, which projects inside, does not
-  // count.
-  float rmax = 0;
-  for (const float r : inner.radius)
-    rmax = std::max(rmax, r);
-  tree.radius(ev.centre, rmax, found);
-  for (const Neighbor& nb : found) {
-    if (std::binary_search(rim.begin(), rim.end(), nb.index)) continue;
-    const Vec3f d = pts[nb.index] - ev.centre;
-    const float x = d.dot(fit.u), y = d.dot(fit.v);
-    const float r = inner.radius[sector_of(std::atan2(y, x))];
-    if (r > 0 && std::hypot(x, y) < r - 1.5f * ev.rim_spacing &&
-        std::abs(d.dot(fit.normal)) < std::max(3.0f * spacing, 0.25f * r))
-      ++ev.interior;
-  }
-  return ev;
-}
-
 // One connected set of membrane cells: where the fronts stopped in a gap of the surface.
 struct Membrane {
   std::vector<Index> rim;  // distinct nearest samples of its cells (all boundary points)
@@ -280,109 +97,18 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   auto t0 = Clock::now();
   if (options.progress) options.progress("spacing", 0.0);
   std::vector<Index> kept;  // working point j is input point kept[j]
-  // One kNN graph serves the outlier scores, the open-fan test and the orientation: on the
-  // dragon the separate queries of the first version cost as much as the distance field.
-  const std::size_t graph_k = std::max<std::size_t>(16, options.boundary_k);
   std::vector<Vec3f> pts = cloud.positions;
   auto tree_ptr = std::make_unique<KdTree>(pts);
-  KnnGraph graph = build_knn_graph(*tree_ptr, graph_k);
-  if (options.remove_outliers && n_input > 32 && graph.k >= 16) {
-    // Statistical outlier removal (k = 16, 3 σ, as remove_statistical_outliers computes it, from
-    // the shared graph). On evenly sampled surfaces σ is tiny, and the points of a hole's rim
-    // (neighbours on one side only, score ~1.3× the mean) exceed mean + 3σ: they must stay. An
-    // outlier must also score more than twice the mean neighbour distance.
-    std::vector<float> score(n_input);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n_input); ++t) {
-      const auto d2 = graph.sq_distances_of(Index(t));
-      double sum = 0;
-      for (std::size_t j = 0; j < 16; ++j)
-        sum += std::sqrt(double(d2[j]));
-      score[std::size_t(t)] = float(sum / 16.0);
-    }
-    double sum = 0;  // serial, in index order: thread-count independent
-    for (const float v : score)
-      sum += v;
-    const double mean = sum / double(n_input);
-    double var = 0;
-    for (const float v : score)
-      var += (v - mean) * (v - mean);
-    const double threshold = mean + 3.0 * std::sqrt(var / double(n_input - 1));
-    // With outlier_neighbor_ratio > 0 it must also stand out from its own neighbours: the
-    // samples of a sparsely tessellated region (the dragon's base, triangles 5–7× the median
-    // edge) score high against the cloud but not against each other, and dropping them makes
-    // point-set gaps (docs/detect.md: off by default, not a net gain on the benchmark).
-    for (Index i = 0; i < n_input; ++i) {
-      bool outlier = score[i] > threshold && score[i] > 2.0 * mean;
-      if (outlier && options.outlier_neighbor_ratio > 0) {
-        double around = 0;
-        for (const Index q : graph.neighbors(i).first(16))
-          around += score[q];
-        outlier = score[i] > double(options.outlier_neighbor_ratio) * around / 16.0;
-      }
-      if (!outlier) kept.push_back(i);
-    }
-  } else {
-    kept.resize(n_input);
-    std::iota(kept.begin(), kept.end(), Index(0));
+  KnnGraph graph;
+  {
+    OutlierOptions oo;
+    oo.graph_k = std::max<std::size_t>(16, options.boundary_k);
+    oo.remove = options.remove_outliers;
+    oo.neighbor_ratio = options.outlier_neighbor_ratio;
+    detail::remove_outliers_keeping_graph(cloud.positions, oo, pts, tree_ptr, graph, kept);
   }
   diag.outliers = n_input - kept.size();
   diag.points_used = kept.size();
-  if (kept.size() < n_input) {
-    // Rebuild the tree on the kept points, but keep the graph: a row none of whose neighbours
-    // was dropped is the same row among the kept points (renumbered: the renumbering keeps the
-    // order, so ties stay broken by index); only the rows next to an outlier are queried again.
-    // On the dragon (1925 outliers) that is ~4 % of the rows instead of a second graph (1.0 s).
-    for (std::size_t j = 0; j < kept.size(); ++j)
-      pts[j] = cloud.positions[kept[j]];
-    pts.resize(kept.size());
-    tree_ptr = std::make_unique<KdTree>(pts);
-    std::vector<Index> new_index(n_input, kNoPoint);
-    for (std::size_t j = 0; j < kept.size(); ++j)
-      new_index[kept[j]] = Index(j);
-    KnnGraph renumbered;
-    renumbered.k = std::min(graph.k, kept.size() > 0 ? kept.size() - 1 : 0);
-    const std::size_t kk = renumbered.k;
-    renumbered.indices.resize(kept.size() * kk);
-    renumbered.sq_distances.resize(kept.size() * kk);
-#pragma omp parallel
-    {
-      std::vector<Index> idx(kk + 1);
-      std::vector<float> d2(kk + 1);
-#pragma omp for schedule(dynamic, 1024)
-      for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(kept.size()); ++t) {
-        const std::size_t j = std::size_t(t);
-        Index* out_i = renumbered.indices.data() + j * kk;
-        float* out_d = renumbered.sq_distances.data() + j * kk;
-        const auto row = graph.neighbors(kept[j]);
-        const auto row_d = graph.sq_distances_of(kept[j]);
-        bool intact = kk == graph.k;
-        for (std::size_t m = 0; m < kk && intact; ++m)
-          intact = new_index[row[m]] != kNoPoint;
-        if (intact) {
-          for (std::size_t m = 0; m < kk; ++m) {
-            out_i[m] = new_index[row[m]];
-            out_d[m] = row_d[m];
-          }
-          continue;
-        }
-        // As build_knn_graph does: k + 1 results, the point itself left out.
-        const std::size_t found = tree_ptr->knn(pts[j], kk + 1, idx.data(), d2.data());
-        std::size_t m = 0;
-        for (std::size_t q = 0; q < found && m < kk; ++q) {
-          if (idx[q] == Index(j)) continue;
-          out_i[m] = idx[q];
-          out_d[m] = d2[q];
-          ++m;
-        }
-        for (; m < kk; ++m) {
-          out_i[m] = out_i[m > 0 ? m - 1 : 0];
-          out_d[m] = out_d[m > 0 ? m - 1 : 0];
-        }
-      }
-    }
-    graph = std::move(renumbered);
-  }
   const std::size_t n = pts.size();
   const KdTree& tree = *tree_ptr;
   const SpacingStats spacing = estimate_spacing(tree);
@@ -697,69 +423,6 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   const float r_curve = std::max(2.5f * spacing.median_kth, 1.5f * h);
   // Boundary points this close to a rim point join it (one spacing: the next point along the rim).
   const float r_grow = 1.5f * spacing.median_kth;
-  // The hole record of an accepted rim: orientation, loop, area, confidence, centre, radius.
-  auto finish_hole = [&](Hole& hole, const std::vector<Index>& boundary, const PlaneFit& fit,
-                         float coverage, float saddle, bool two_sides) {
-    double parallel = 0;
-    Vec3f mean_normal = Vec3f::Zero();
-    for (const Index p : boundary) {
-      parallel += std::abs(fan.normals[p].dot(fit.normal));
-      mean_normal += oriented[p];
-    }
-    if (mean_normal.dot(hole.normal) < 0) hole.normal = -hole.normal;
-    const LoopOrder loop = order_boundary_loop(pts, boundary);
-    hole.closed = loop.closed;
-    // Area enclosed by the inner rim: the polygon through the point nearest the centre in each
-    // of 36 angular sectors (the loop itself zig-zags between the rim's rows).
-    {
-      constexpr int sectors = 36;
-      std::vector<int> inner(sectors, -1);
-      std::vector<float> inner_d(sectors, 0.0f);
-      for (std::size_t j = 0; j < boundary.size(); ++j) {
-        const Vec3f d = pts[boundary[j]] - fit.center;
-        const float a = std::atan2(d.dot(fit.v), d.dot(fit.u));
-        const int sct = std::clamp(
-            int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*sectors), 0,
-            sectors - 1);
-        const float dn = d.norm();
-        if (inner[std::size_t(sct)] < 0 || dn < inner_d[std::size_t(sct)]) {
-          inner[std::size_t(sct)] = int(j);
-          inner_d[std::size_t(sct)] = dn;
-        }
-      }
-      std::vector<Vec3f> poly;
-      for (const int j : inner)
-        if (j >= 0) poly.push_back(pts[boundary[std::size_t(j)]] - fit.center);
-      Vec3f area = Vec3f::Zero();
-      for (std::size_t j = 0; j < poly.size(); ++j)
-        area += 0.5f * poly[j].cross(poly[(j + 1) % poly.size()]);
-      hole.area = area.norm();
-    }
-    hole.saddle_distance = saddle;
-    hole.confidence =
-        coverage * float(parallel / double(boundary.size())) * (two_sides ? 1.0f : 0.75f);
-    hole.boundary = boundary;  // working indices; mapped to the input's at the end
-    hole.loop_order = loop.order;
-    // The hole's centre: the area centroid of its inner rim (refined once around itself). The
-    // saddle, where the fronts stopped furthest from the samples, is the paper's centre, but on
-    // a lattice of cells 1.5 spacings wide it lands up to half a cell off, which on holes of 3–5
-    // cells is 0.4–0.5 of their radius (measured: one armadillo hole missed at 0.53).
-    {
-      InnerRim ir = inner_rim(pts, boundary, fit, hole.center);
-      ir = inner_rim(pts, boundary, fit, ir.centroid);
-      hole.center =
-          ir.centroid + cap_height(pts, fan.normals, boundary, fit, ir.centroid) * fit.normal;
-    }
-    // The radius is the gap's inner radius: the 10th percentile of the boundary's distances to
-    // the centre (the open-fan test also keeps a second row of points behind the rim).
-    {
-      std::vector<float> dists;
-      for (const Index p : boundary)
-        dists.push_back((pts[p] - hole.center).norm());
-      std::nth_element(dists.begin(), dists.begin() + long(dists.size() / 10), dists.end());
-      hole.radius = dists[dists.size() / 10];
-    }
-  };
   // Fraction of a rim's points whose widest open-fan gap faces `centre`.
   auto inward_fraction = [&](const std::vector<Index>& rim, const Vec3f& centre) {
     std::size_t inward = 0;
@@ -848,7 +511,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       ++diag.rejected_empty;
       continue;
     }
-    finish_hole(hole, boundary, fit, coverage, saddle, two_sides);
+    detail::finish_hole(hole, pts, fan, oriented, boundary, fit, coverage, saddle, two_sides);
     holes.push_back(std::move(hole));
   }
   // Rim curves (§5.4 first, then classified): every EMST curve of boundary points that no
@@ -923,7 +586,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       hole.normal = fit.normal;
       hole.radius = mean_radius;
       // No saddle from the fronts: the centre's distance to the samples is the field's value.
-      finish_hole(hole, boundary, cfit, ev.coverage, ev.centre_gap, false);
+      detail::finish_hole(hole, pts, fan, oriented, boundary, cfit, ev.coverage, ev.centre_gap,
+                          false);
       for (const Index p : boundary) {
         in_hole[p] = 1;
         in_border[p] = 0;

@@ -1,0 +1,117 @@
+#include "outliers.h"
+
+#include <cmath>
+#include <numeric>
+
+#include "sparse_grid.h"
+
+namespace scanmend::detail {
+
+void remove_outliers_keeping_graph(std::span<const Vec3f> positions, const OutlierOptions& options,
+                                   std::vector<Vec3f>& pts, std::unique_ptr<KdTree>& tree_ptr,
+                                   KnnGraph& graph, std::vector<Index>& kept) {
+  // One kNN graph serves the outlier scores, the open-fan test and the orientation: on the
+  // dragon the separate queries of the first version cost as much as the distance field.
+  const std::size_t n_input = positions.size();
+  pts.assign(positions.begin(), positions.end());
+  tree_ptr = std::make_unique<KdTree>(pts);
+  graph = build_knn_graph(*tree_ptr, options.graph_k);
+  kept.clear();
+  if (options.remove && n_input > 32 && graph.k >= 16) {
+    // Statistical outlier removal (k = 16, 3 σ, as remove_statistical_outliers computes it, from
+    // the shared graph). On evenly sampled surfaces σ is tiny, and the points of a hole's rim
+    // (neighbours on one side only, score ~1.3× the mean) exceed mean + 3σ: they must stay. An
+    // outlier must also score more than twice the mean neighbour distance.
+    std::vector<float> score(n_input);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n_input); ++t) {
+      const auto d2 = graph.sq_distances_of(Index(t));
+      double sum = 0;
+      for (std::size_t j = 0; j < 16; ++j)
+        sum += std::sqrt(double(d2[j]));
+      score[std::size_t(t)] = float(sum / 16.0);
+    }
+    double sum = 0;  // serial, in index order: thread-count independent
+    for (const float v : score)
+      sum += v;
+    const double mean = sum / double(n_input);
+    double var = 0;
+    for (const float v : score)
+      var += (v - mean) * (v - mean);
+    const double threshold = mean + 3.0 * std::sqrt(var / double(n_input - 1));
+    // With outlier_neighbor_ratio > 0 it must also stand out from its own neighbours: the
+    // samples of a sparsely tessellated region (the dragon's base, triangles 5–7× the median
+    // edge) score high against the cloud but not against each other, and dropping them makes
+    // point-set gaps (docs/detect.md: off by default, not a net gain on the benchmark).
+    for (Index i = 0; i < n_input; ++i) {
+      bool outlier = score[i] > threshold && score[i] > 2.0 * mean;
+      if (outlier && options.neighbor_ratio > 0) {
+        double around = 0;
+        for (const Index q : graph.neighbors(i).first(16))
+          around += score[q];
+        outlier = score[i] > double(options.neighbor_ratio) * around / 16.0;
+      }
+      if (!outlier) kept.push_back(i);
+    }
+  } else {
+    kept.resize(n_input);
+    std::iota(kept.begin(), kept.end(), Index(0));
+  }
+  if (kept.size() < n_input) {
+    // Rebuild the tree on the kept points, but keep the graph: a row none of whose neighbours
+    // was dropped is the same row among the kept points (renumbered: the renumbering keeps the
+    // order, so ties stay broken by index); only the rows next to an outlier are queried again.
+    // On the dragon (1925 outliers) that is ~4 % of the rows instead of a second graph (1.0 s).
+    for (std::size_t j = 0; j < kept.size(); ++j)
+      pts[j] = positions[kept[j]];
+    pts.resize(kept.size());
+    tree_ptr = std::make_unique<KdTree>(pts);
+    std::vector<Index> new_index(n_input, kNoPoint);
+    for (std::size_t j = 0; j < kept.size(); ++j)
+      new_index[kept[j]] = Index(j);
+    KnnGraph renumbered;
+    renumbered.k = std::min(graph.k, kept.size() > 0 ? kept.size() - 1 : 0);
+    const std::size_t kk = renumbered.k;
+    renumbered.indices.resize(kept.size() * kk);
+    renumbered.sq_distances.resize(kept.size() * kk);
+#pragma omp parallel
+    {
+      std::vector<Index> idx(kk + 1);
+      std::vector<float> d2(kk + 1);
+#pragma omp for schedule(dynamic, 1024)
+      for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(kept.size()); ++t) {
+        const std::size_t j = std::size_t(t);
+        Index* out_i = renumbered.indices.data() + j * kk;
+        float* out_d = renumbered.sq_distances.data() + j * kk;
+        const auto row = graph.neighbors(kept[j]);
+        const auto row_d = graph.sq_distances_of(kept[j]);
+        bool intact = kk == graph.k;
+        for (std::size_t m = 0; m < kk && intact; ++m)
+          intact = new_index[row[m]] != kNoPoint;
+        if (intact) {
+          for (std::size_t m = 0; m < kk; ++m) {
+            out_i[m] = new_index[row[m]];
+            out_d[m] = row_d[m];
+          }
+          continue;
+        }
+        // As build_knn_graph does: k + 1 results, the point itself left out.
+        const std::size_t found = tree_ptr->knn(pts[j], kk + 1, idx.data(), d2.data());
+        std::size_t m = 0;
+        for (std::size_t q = 0; q < found && m < kk; ++q) {
+          if (idx[q] == Index(j)) continue;
+          out_i[m] = idx[q];
+          out_d[m] = d2[q];
+          ++m;
+        }
+        for (; m < kk; ++m) {
+          out_i[m] = out_i[m > 0 ? m - 1 : 0];
+          out_d[m] = out_d[m > 0 ? m - 1 : 0];
+        }
+      }
+    }
+    graph = std::move(renumbered);
+  }
+}
+
+}  // namespace scanmend::detail

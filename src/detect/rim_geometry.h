@@ -1,0 +1,70 @@
+#pragma once
+// Private to the detect module: the geometry of a hole's rim (docs/detect.md, steps 8–9): its
+// best-fit plane, angular coverage, inner rim and centre, the height of the missing cap, and
+// the evidence a §5.4 curve of boundary points gives about the gap it may bound.
+
+#include <span>
+#include <vector>
+
+#include "scanmend/core/types.h"
+#include "scanmend/detect/open_fan.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
+
+namespace scanmend::detail {
+
+struct PlaneFit {
+  Vec3f center;
+  Vec3f normal;
+  Vec3f u, v;
+};
+
+// Best-fit plane of the points `ids` (PCA): centre, normal (least variance), in-plane axes.
+PlaneFit fit_plane(std::span<const Vec3f> pts, std::span<const Index> ids);
+
+// Fraction of 36 angular sectors around `fit.center` in the fitted plane holding a point.
+float angular_coverage(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit);
+
+// The one of 36 angular sectors holding angle `a` (radians, −π..π).
+int sector_of(float a);
+
+// The inner rim of a boundary curve around a centre in its plane: in each of 36 angular sectors
+// the point nearest the centre (the open-fan test also keeps second rows behind the rim).
+struct InnerRim {
+  float radius[36] = {};  // per sector; 0 where no point falls
+  int filled = 0;
+  Vec3f centroid = Vec3f::Zero();  // area centroid of the polygon through the inner points
+};
+
+InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit,
+                   const Vec3f& center);
+
+// Height above the rim's plane of the surface missing from a hole, at `center` (in that plane):
+// the paraboloid z = k ρ² continuing the rim's tangent planes across the gap. A rim point at
+// distance ρ whose surface rises towards the centre with slope m implies k = m / (2ρ), i.e. a
+// height m ρ / 2 at the centre; the median over the rim is robust to stray points. On a curved
+// surface the rim's plane cuts the missing cap's chord, 0.25–0.45 radii from the cap itself
+// (measured on the benchmark's punched holes, whose centres lie on the removed surface).
+float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
+                 std::span<const Index> ids, const PlaneFit& fit, const Vec3f& center);
+
+// A point's local sampling spacing: the distance to its 6th neighbour (the k-th when the graph
+// holds fewer), the same rank as the global spacing s6.
+float local_spacing(const KnnGraph& graph, Index p);
+
+// What a §5.4 curve of boundary points says about the gap it may bound (its plane `fit`).
+struct RimCurveEvidence {
+  Vec3f centre = Vec3f::Zero();  // area centroid of the inner rim
+  float coverage = 0;            // angular sectors around the centre holding rim points
+  float centre_gap = 0;          // distance from the centre to the nearest sample
+  std::size_t interior = 0;      // samples well inside the inner rim, near its plane
+  float rim_spacing = 0;         // median 6th-neighbour distance of the rim points
+  float spacing_ratio = 0;       // rim_spacing ÷ that of the ordinary samples next to the rim
+};
+
+RimCurveEvidence rim_curve_evidence(std::span<const Vec3f> pts, const KdTree& tree,
+                                    const KnnGraph& graph, const OpenFanResult& fan,
+                                    const std::vector<Index>& rim, const PlaneFit& fit,
+                                    float spacing, std::vector<Neighbor>& found);
+
+}  // namespace scanmend::detail
