@@ -481,6 +481,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
         in_border[p] = 1;
       if (!options.include_border) continue;
     } else {
+      if (far) ++diag.far_holes;
       far = false;
     }
     const float coverage = angular_coverage(pts, boundary, fit);

@@ -111,6 +111,41 @@ TEST(DetectHoles, TorusWithAPunchedHole) {
   EXPECT_EQ(match(r, c, 0.2f), 0);
 }
 
+TEST(DetectHoles, HoleWhoseMembraneLeavesTheBandIsStillAHole) {
+  // A closed surface has no border: a hole whose membrane runs out of a narrow band (here 5
+  // cells for a hole about 4 cells wide; on real models a large hole, or a rim next to a sharp
+  // edge whose tangent wedge reaches into the air) is still a hole, because its rim's open fans
+  // face its centre. The first version reported such gaps as `border`.
+  PointCloud sphere = test::sample_sphere(8000);
+  const Vec3f c = Vec3f(1, 1, 1).normalized();
+  punch_ball_hole(sphere, c, 0.6f);
+  DetectOptions opt;
+  opt.max_band_cells = 4;
+  const auto r = detect_holes(sphere, opt);
+  EXPECT_GE(r.diagnostics.far_holes, 1u);
+  ASSERT_EQ(r.holes.size(), 1u);
+  EXPECT_EQ(match(r, c, 0.6f), 0);
+  EXPECT_TRUE(r.border.empty());
+}
+
+TEST(DetectHoles, HoleCentreLiesOnTheMissingCap) {
+  // The centre is lifted from the rim's plane onto the surface the hole removed (the rim's
+  // tangent planes continued across as a paraboloid). On the unit sphere a hole of chord radius
+  // 0.6 has its rim plane 1 − cos(asin 0.6) = 0.2 below the sphere; the cap's centre is on it.
+  for (const float noise : {0.0f, 0.3f}) {
+    PointCloud sphere = test::sample_sphere(8000);
+    const Vec3f c = Vec3f(-1, 0.2f, -0.5f).normalized();
+    punch_ball_hole(sphere, c, 0.6f);
+    const float s = std::sqrt(4.0f * 3.14159f / 8000.0f);
+    if (noise > 0) add_gaussian_noise(sphere, noise * s, 11u);
+    const auto r = detect_holes(sphere);
+    ASSERT_EQ(r.holes.size(), 1u) << "noise " << noise;
+    const Hole& h = r.holes[0];
+    EXPECT_NEAR(h.center.norm(), 1.0f, 0.08f) << "noise " << noise;  // rim plane: 0.2 off
+    EXPECT_LT((h.center - c).norm(), 0.1f) << "noise " << noise;
+  }
+}
+
 // A bumpy open patch: its border is `border`, never a hole; a punched hole inside is a hole.
 PointCloud bumpy_plane(float spacing) {
   return test::sample_height_field(80, 80, spacing, [](float x, float y) {

@@ -150,6 +150,8 @@ struct DetectDiagnostics {
   std::size_t rejected_one_sided = 0;  ///< gaps with the same front on both sides
   std::size_t rejected_empty = 0;      ///< gaps with samples near their centre
   std::size_t border_membranes = 0;    ///< gaps running out to the far space (borders)
+  /// gaps running out to the far space whose rim faces their centre: holes, not borders
+  std::size_t far_holes = 0;
   std::size_t curve_holes = 0;         ///< holes found as rim curves, not by a membrane
   std::size_t rejected_curves = 0;     ///< rim curves examined and found not to bound a hole
   std::size_t oriented_by_labels = 0;  ///< normals oriented directly by inside/outside labels
