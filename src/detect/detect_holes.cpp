@@ -27,7 +27,6 @@ using detail::inner_rim;
 using detail::kNoPoint;
 using detail::kOutside;
 using detail::kUnstored;
-using detail::local_spacing;
 using detail::OutlierOptions;
 using detail::PlaneFit;
 using detail::rim_curve_evidence;
@@ -133,6 +132,11 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   fan_options.probe_clearance = options.fan_probe_clearance;
   const OpenFanResult fan = open_fan_test(pts, tree, graph, {}, fan_options);
   diag.boundary_points = fan.boundary_points.size();
+  // The graph's distances are needed from here on only as each point's local spacing: keep
+  // that and release them (#P·k floats, 256 MB on 4 M points, held through the field and the
+  // flood otherwise).
+  const std::vector<float> local6 = detail::local_spacings(graph);
+  std::vector<float>().swap(graph.sq_distances);
   diag.seconds_boundary = seconds_since(t0);
 
   // --- Sparse distance field ------------------------------------------------------------
@@ -273,9 +277,10 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     diag.maxima += std::size_t(std::unique(far_roots.begin(), far_roots.end()) - far_roots.begin());
   }
   // Flatten so that later parallel reads need no path compression.
-  std::vector<std::uint32_t> root(uf.parent.size());
-  for (std::size_t i = 0; i < root.size(); ++i)
-    root[i] = uf.find(std::uint32_t(i));
+  // In place: a second array of #cells would be 240 MB on 4 M points (docs/detect.md, memory).
+  for (std::size_t i = 0; i < uf.parent.size(); ++i)
+    uf.parent[i] = uf.find(std::uint32_t(i));
+  const std::vector<std::uint32_t> root = std::move(uf.parent);
   // The outside: the far plateau when it takes part, else every region reaching the grid's
   // bounding box (its 3-cell margin lies in the band).
   std::vector<char> is_outer(root.size(), 0);
@@ -350,13 +355,13 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   // --- Membranes: holes and borders ------------------------------------------------------
   std::vector<Membrane> membranes;
   {
-    std::vector<std::int32_t> comp(cells, -1);
+    // membrane[c] becomes 2 once its component is taken (no per-cell component array: 4 bytes
+    // per cell, 240 MB on 4 M points).
     std::vector<std::uint32_t> stack;
     for (std::size_t c0 = 0; c0 < cells; ++c0) {
-      if (!membrane[c0] || comp[c0] >= 0) continue;
-      const std::int32_t id = std::int32_t(membranes.size());
+      if (membrane[c0] != 1) continue;
       Membrane m;
-      comp[c0] = id;
+      membrane[c0] = 2;
       stack.assign(1, std::uint32_t(c0));
       while (!stack.empty()) {
         const std::uint32_t c = stack.back();
@@ -378,8 +383,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
               if (!std::isfinite(grid.dist[u])) m.touches_far = true;
               const bool face = (std::abs(dx) + std::abs(dy) + std::abs(dz)) == 1;
               if (membrane[u]) {
-                if (comp[u] < 0 && (face || options.membrane_26_connected)) {
-                  comp[u] = id;
+                if (membrane[u] == 1 && (face || options.membrane_26_connected)) {
+                  membrane[u] = 2;
                   stack.push_back(std::uint32_t(u));
                 }
               } else if (reached[u] && face) {
@@ -532,7 +537,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     // apart and the global r breaks the rim into pieces of 8–10 points.
     std::vector<float> link(fan.boundary_points.size());
     for (std::size_t j = 0; j < link.size(); ++j)
-      link[j] = options.curve_link_spacings * local_spacing(graph, fan.boundary_points[j]);
+      link[j] = options.curve_link_spacings * local6[fan.boundary_points[j]];
     for (const auto& curve : separate_boundary_curves(pts, fan.boundary_points, r_curve, link)) {
       if (curve.size() < options.min_hole_points) continue;
       std::size_t claimed = 0;
@@ -556,8 +561,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       parallel /= double(boundary.size());
       const float mean_radius = float(radius / double(boundary.size()));
       if (!(mean_radius > 0) || mean_radius > options.max_hole_radius) continue;
-      const RimCurveEvidence ev =
-          rim_curve_evidence(pts, tree, graph, fan, boundary, fit, spacing.median_kth, found);
+      const RimCurveEvidence ev = rim_curve_evidence(pts, tree, graph, local6, fan, boundary, fit,
+                                                     spacing.median_kth, found);
       // The tests, each a property of a gap in one sheet of the surface:
       // - its rim's open fans face the centre (an open scan's outer border faces away);
       // - its rim lies in the sheet (tangent planes agree with the curve's plane; a ring of

@@ -116,15 +116,20 @@ float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
   return heights[heights.size() / 2];
 }
 
-float local_spacing(const KnnGraph& graph, Index p) {
-  const auto d2 = graph.sq_distances_of(p);
-  return d2.empty() ? 0.0f : std::sqrt(d2[std::min<std::size_t>(5, d2.size() - 1)]);
+std::vector<float> local_spacings(const KnnGraph& graph) {
+  std::vector<float> out(graph.size(), 0.0f);
+  if (graph.k == 0) return out;
+  const std::size_t rank = std::min<std::size_t>(5, graph.k - 1);
+  for (std::size_t p = 0; p < out.size(); ++p)
+    out[p] = std::sqrt(graph.sq_distances[p * graph.k + rank]);
+  return out;
 }
 
 RimCurveEvidence rim_curve_evidence(std::span<const Vec3f> pts, const KdTree& tree,
-                                    const KnnGraph& graph, const OpenFanResult& fan,
-                                    const std::vector<Index>& rim, const PlaneFit& fit,
-                                    float spacing, std::vector<Neighbor>& found) {
+                                    const KnnGraph& graph, std::span<const float> local6,
+                                    const OpenFanResult& fan, const std::vector<Index>& rim,
+                                    const PlaneFit& fit, float spacing,
+                                    std::vector<Neighbor>& found) {
   RimCurveEvidence ev;
   // The centre: the area centroid of the inner rim, refined once around itself (the mean of
   // the points leans towards the rim's densely flagged side).
@@ -141,9 +146,9 @@ RimCurveEvidence rim_curve_evidence(std::span<const Vec3f> pts, const KdTree& tr
   };
   std::vector<float> local, around;
   for (const Index p : rim) {
-    local.push_back(local_spacing(graph, p));
+    local.push_back(local6[p]);
     for (const Index q : graph.neighbors(p))
-      if (!fan.boundary[q]) around.push_back(local_spacing(graph, q));
+      if (!fan.boundary[q]) around.push_back(local6[q]);
   }
   ev.rim_spacing = median(local);
   if (!around.empty()) ev.spacing_ratio = ev.rim_spacing / median(around);

@@ -48,11 +48,12 @@ InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const
 float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
                  std::span<const Index> ids, const PlaneFit& fit, const Vec3f& center);
 
-// A point's local sampling spacing: the distance to its 6th neighbour (the k-th when the graph
-// holds fewer), the same rank as the global spacing s6.
-float local_spacing(const KnnGraph& graph, Index p);
+// Each point's local sampling spacing: the distance to its 6th neighbour (the k-th when the
+// graph holds fewer), the same rank as the global spacing s6.
+std::vector<float> local_spacings(const KnnGraph& graph);
 
-// What a §5.4 curve of boundary points says about the gap it may bound (its plane `fit`).
+// What a §5.4 curve of boundary points says about the gap it may bound (its plane `fit`);
+// `local6` holds local_spacings(graph).
 struct RimCurveEvidence {
   Vec3f centre = Vec3f::Zero();  // area centroid of the inner rim
   float coverage = 0;            // angular sectors around the centre holding rim points
@@ -63,8 +64,9 @@ struct RimCurveEvidence {
 };
 
 RimCurveEvidence rim_curve_evidence(std::span<const Vec3f> pts, const KdTree& tree,
-                                    const KnnGraph& graph, const OpenFanResult& fan,
-                                    const std::vector<Index>& rim, const PlaneFit& fit,
-                                    float spacing, std::vector<Neighbor>& found);
+                                    const KnnGraph& graph, std::span<const float> local6,
+                                    const OpenFanResult& fan, const std::vector<Index>& rim,
+                                    const PlaneFit& fit, float spacing,
+                                    std::vector<Neighbor>& found);
 
 }  // namespace scanmend::detail
