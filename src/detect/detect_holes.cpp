@@ -7,8 +7,10 @@
 #include <numbers>
 #include <numeric>
 
+#include "fronts.h"
 #include "hole_record.h"
 #include "outliers.h"
+#include "rim_curves.h"
 #include "rim_geometry.h"
 #include "scanmend/core/error.h"
 #include "scanmend/detect/boundary_curves.h"
@@ -25,52 +27,17 @@ using detail::angular_coverage;
 using detail::fit_plane;
 using detail::inner_rim;
 using detail::kNoPoint;
-using detail::kOutside;
-using detail::kUnstored;
 using detail::OutlierOptions;
 using detail::PlaneFit;
 using detail::rim_curve_evidence;
 using detail::RimCurveEvidence;
 using detail::SparseGrid;
+using detail::UnionFind;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t i) {
-    while (parent[i] != i)
-      i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  }
-};
-
-constexpr int kFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-
-// The flood's nodes: stored cells, then one node per unstored block (those are all "far"), then
-// the space past the grid's bounding box.
-struct FloodNodes {
-  const SparseGrid& grid;
-  std::uint32_t outside() const { return std::uint32_t(grid.cell_count() + grid.block_count()); }
-  // Node of the cell at (x, y, z): a stored cell, its unstored block, or the outside.
-  std::uint32_t node(int x, int y, int z) const {
-    const std::int64_t c = grid.cell(x, y, z);
-    if (c >= 0) return std::uint32_t(c);
-    if (c == kOutside) return outside();
-    return std::uint32_t(grid.cell_count() +
-                         std::size_t(grid.block_linear(x >> 3, y >> 3, z >> 3)));
-  }
-};
 
 // One connected set of membrane cells: where the fronts stopped in a gap of the surface.
 struct Membrane {
@@ -188,112 +155,12 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   // launches a front; a cell reached by several fronts is a collision, kept with its distance.
   t0 = Clock::now();
   if (options.progress) options.progress("flood", 0.0);
-  const FloodNodes nodes{grid};
-  UnionFind uf(std::size_t(nodes.outside()) + 1);
-  std::vector<char> reached(cells, 0);
-  // Far space: unstored blocks, cells beyond the band, and the outside are one plateau at +inf.
-  if (options.connect_far_space) {
-    const std::int64_t bx = grid.bdims[0], by = grid.bdims[1], bz = grid.bdims[2];
-    for (std::int64_t b = 0; b < std::int64_t(grid.block_count()); ++b) {
-      if (grid.slot_of_block[std::size_t(b)] >= 0) continue;
-      const std::int64_t x = b % bx, y = b / bx % by, z = b / (bx * by);
-      const std::uint32_t me = std::uint32_t(cells + std::size_t(b));
-      if (x == 0 || y == 0 || z == 0 || x == bx - 1 || y == by - 1 || z == bz - 1)
-        uf.unite(me, nodes.outside());
-      const std::int64_t next[3] = {b + 1, b + bx, b + bx * by};
-      const bool ok[3] = {x + 1 < bx, y + 1 < by, z + 1 < bz};
-      for (int a = 0; a < 3; ++a)
-        if (ok[a] && grid.slot_of_block[std::size_t(next[a])] < 0)
-          uf.unite(me, std::uint32_t(cells + std::size_t(next[a])));
-    }
-    for (std::size_t c = 0; c < cells; ++c) {
-      if (grid.occupied[c] || membrane[c] || std::isfinite(grid.dist[c])) continue;
-      reached[c] = 1;
-      int x, y, z;
-      grid.coords(c, x, y, z);
-      for (const auto& f : kFace) {
-        const std::uint32_t nb = nodes.node(x + f[0], y + f[1], z + f[2]);
-        if (nb < cells && (grid.occupied[nb] || membrane[nb] || std::isfinite(grid.dist[nb])))
-          continue;
-        uf.unite(std::uint32_t(c), nb);
-      }
-    }
-  }
-  const float quantum = h / 8.0f;
-  const std::size_t nbuckets = std::size_t(float(band) * 8.0f) + 2;
-  std::vector<std::vector<std::uint32_t>> order(nbuckets);
-  for (std::size_t c = 0; c < cells; ++c)
-    if (!grid.occupied[c] && !membrane[c] && std::isfinite(grid.dist[c]))
-      order[std::min(nbuckets - 1, std::size_t(grid.dist[c] / quantum))].push_back(
-          std::uint32_t(c));
-  {
-    std::vector<std::uint32_t> roots;
-    for (std::size_t b = nbuckets; b-- > 0;) {
-      for (const std::uint32_t c : order[b]) {
-        int x, y, z;
-        grid.coords(c, x, y, z);
-        roots.clear();
-        for (const auto& f : kFace) {
-          const std::int64_t fast = grid.neighbor(c, x, y, z, f[0], f[1], f[2]);
-          const std::uint32_t nb =
-              fast >= 0 ? std::uint32_t(fast) : nodes.node(x + f[0], y + f[1], z + f[2]);
-          if (nb < cells ? !reached[nb] : !options.connect_far_space) continue;
-          roots.push_back(uf.find(nb));
-        }
-        reached[c] = 1;
-        std::sort(roots.begin(), roots.end());
-        roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-        if (roots.empty()) {
-          ++diag.maxima;
-          continue;
-        }
-        if (roots.size() == 1) {
-          uf.unite(c, roots[0]);
-          continue;
-        }
-        // Collision. Fronts meeting at d ≥ min_saddle away from any rim pass through a neck (or
-        // a concavity, or a handle's opening) and merge; below that they met through the
-        // sampling itself, and at a rim they met through a hole: neither merges.
-        const bool deep = grid.dist[c] >= options.min_saddle_cells * h;
-        if (deep && !fan.boundary[grid.src[c]]) {
-          ++diag.passages;
-          for (const std::uint32_t r : roots)
-            uf.unite(c, r);
-        } else {
-          if (!deep) ++diag.leaks;
-          uf.unite(c, roots[0]);
-        }
-      }
-      std::vector<std::uint32_t>().swap(order[b]);
-    }
-  }
-  if (options.connect_far_space) {
-    // Count the far plateau's separate parts as fronts too.
-    std::vector<std::uint32_t> far_roots;
-    for (std::size_t b = 0; b < grid.block_count(); ++b)
-      if (grid.slot_of_block[b] < 0) far_roots.push_back(uf.find(std::uint32_t(cells + b)));
-    far_roots.push_back(uf.find(nodes.outside()));
-    std::sort(far_roots.begin(), far_roots.end());
-    diag.maxima += std::size_t(std::unique(far_roots.begin(), far_roots.end()) - far_roots.begin());
-  }
-  // Flatten so that later parallel reads need no path compression.
-  // In place: a second array of #cells would be 240 MB on 4 M points (docs/detect.md, memory).
-  for (std::size_t i = 0; i < uf.parent.size(); ++i)
-    uf.parent[i] = uf.find(std::uint32_t(i));
-  const std::vector<std::uint32_t> root = std::move(uf.parent);
-  // The outside: the far plateau when it takes part, else every region reaching the grid's
-  // bounding box (its 3-cell margin lies in the band).
-  std::vector<char> is_outer(root.size(), 0);
-  is_outer[root[nodes.outside()]] = 1;
-  if (!options.connect_far_space)
-    for (std::size_t c = 0; c < cells; ++c) {
-      if (!reached[c]) continue;
-      int x, y, z;
-      grid.coords(c, x, y, z);
-      if (x == 0 || y == 0 || z == 0 || x == grid.dims[0] - 1 || y == grid.dims[1] - 1 ||
-          z == grid.dims[2] - 1)
-        is_outer[root[c]] = 1;
-    }
+  const detail::FloodNodes nodes{grid};
+  const detail::Fronts fronts =
+      detail::grow_fronts(grid, membrane, fan.boundary, band, options, diag);
+  const std::vector<char>& reached = fronts.reached;
+  const std::vector<std::uint32_t>& root = fronts.root;
+  const std::vector<char>& is_outer = fronts.is_outer;
   constexpr std::uint32_t kNone = ~std::uint32_t(0);
   auto region_at = [&](const Vec3f& p) -> std::uint32_t {
     const Vec3f q = (p - grid.origin) / h;
@@ -526,82 +393,9 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   // into a border's (large irregular holes reaching beyond the band; an open scan's interior
   // holes whose membranes join the border's), and it tells a hole from the border by the fans:
   // a hole's rim faces inward, an open scan's outer border faces outward.
-  if (options.rim_curve_holes) {
-    std::vector<char> in_hole(n, 0);
-    for (const Hole& hole : holes)
-      for (const Index p : hole.boundary)
-        in_hole[p] = 1;
-    // The §5.4 tolerance follows the local sampling (curve_link_spacings × a point's
-    // 6th-neighbour distance, at least the global r): the punched holes of the rocker arm lie
-    // in its coarsely tessellated parts, where one rim's points are several global spacings
-    // apart and the global r breaks the rim into pieces of 8–10 points.
-    std::vector<float> link(fan.boundary_points.size());
-    for (std::size_t j = 0; j < link.size(); ++j)
-      link[j] = options.curve_link_spacings * local6[fan.boundary_points[j]];
-    for (const auto& curve : separate_boundary_curves(pts, fan.boundary_points, r_curve, link)) {
-      if (curve.size() < options.min_hole_points) continue;
-      std::size_t claimed = 0;
-      for (const Index p : curve)
-        claimed += in_hole[p] ? 1 : 0;
-      if (2 * claimed >= curve.size()) continue;
-      std::vector<Index> boundary;
-      for (const Index p : curve)
-        if (!in_hole[p]) boundary.push_back(p);
-      if (boundary.size() < options.min_hole_points) continue;
-      const PlaneFit fit = fit_plane(pts, boundary);
-      double radius = 0;
-      double parallel = 0;
-      std::size_t inward = 0;
-      for (const Index p : boundary) {
-        const Vec3f to_center = fit.center - pts[p];
-        radius += to_center.norm();
-        parallel += std::abs(fan.normals[p].dot(fit.normal));
-        if (fan.gap_direction[p].dot(to_center) > 0) ++inward;
-      }
-      parallel /= double(boundary.size());
-      const float mean_radius = float(radius / double(boundary.size()));
-      if (!(mean_radius > 0) || mean_radius > options.max_hole_radius) continue;
-      const RimCurveEvidence ev = rim_curve_evidence(pts, tree, graph, local6, fan, boundary, fit,
-                                                     spacing.median_kth, found);
-      // The tests, each a property of a gap in one sheet of the surface:
-      // - its rim's open fans face the centre (an open scan's outer border faces away);
-      // - its rim lies in the sheet (tangent planes agree with the curve's plane; a ring of
-      //   false boundary points around a limb or a crease around a tube has them across);
-      // - the rim goes around (angular sectors covered);
-      // - it is empty: the centre is far from every sample and nothing lies well inside;
-      // - it is wide for the sampling there: radius ≥ min_gap_spacings rim spacings (rings of
-      //   9–11 flagged points around locally sparse spots of bunny_closed are 1.3–1.8 wide,
-      //   the punched holes ≥ 2.26);
-      // - its rim is sampled like the surface next to it (the vertex-poor bottom cap of
-      //   bunny_closed, a density fall-off, has sparser rim points: ratio 1.7–2.5 vs 1.2–1.5).
-      const bool accept = double(inward) >= options.min_inward_fraction * double(boundary.size()) &&
-                          parallel >= options.min_rim_parallel &&
-                          ev.coverage >= options.min_rim_coverage &&
-                          ev.centre_gap >= options.min_curve_empty_ratio * mean_radius &&
-                          ev.interior <= options.max_interior_samples &&
-                          mean_radius >= options.min_gap_spacings * ev.rim_spacing &&
-                          ev.spacing_ratio <= options.max_rim_spacing_ratio;
-      if (!accept) {
-        ++diag.rejected_curves;
-        continue;
-      }
-      PlaneFit cfit = fit;
-      cfit.center = ev.centre;
-      Hole hole;
-      hole.center = ev.centre;
-      hole.normal = fit.normal;
-      hole.radius = mean_radius;
-      // No saddle from the fronts: the centre's distance to the samples is the field's value.
-      detail::finish_hole(hole, pts, fan, oriented, boundary, cfit, ev.coverage, ev.centre_gap,
-                          false);
-      for (const Index p : boundary) {
-        in_hole[p] = 1;
-        in_border[p] = 0;
-      }
-      holes.push_back(std::move(hole));
-      ++diag.curve_holes;
-    }
-  }
+  if (options.rim_curve_holes)
+    detail::add_rim_curve_holes(pts, tree, graph, local6, fan, oriented, spacing.median_kth,
+                                r_curve, options, holes, in_border, diag);
   // The border's membranes need not reach every point of it: complete it with the whole §5.4
   // curves (EMST cut at r_curve) of the boundary points it touches, less the holes' points.
   if (std::find(in_border.begin(), in_border.end(), 1) != in_border.end()) {

@@ -1,0 +1,94 @@
+#include "rim_curves.h"
+
+#include <cmath>
+
+#include "hole_record.h"
+#include "rim_geometry.h"
+#include "scanmend/detect/boundary_curves.h"
+
+namespace scanmend::detail {
+
+void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const KnnGraph& graph,
+                         std::span<const float> local6, const OpenFanResult& fan,
+                         std::span<const Vec3f> oriented, float spacing, float r_curve,
+                         const DetectOptions& options, std::vector<Hole>& holes,
+                         std::vector<char>& in_border, DetectDiagnostics& diag) {
+  const std::size_t n = pts.size();
+  std::vector<Neighbor> found;
+  std::vector<char> in_hole(n, 0);
+  for (const Hole& hole : holes)
+    for (const Index p : hole.boundary)
+      in_hole[p] = 1;
+  // The §5.4 tolerance follows the local sampling (curve_link_spacings × a point's
+  // 6th-neighbour distance, at least the global r): the punched holes of the rocker arm lie
+  // in its coarsely tessellated parts, where one rim's points are several global spacings
+  // apart and the global r breaks the rim into pieces of 8–10 points.
+  std::vector<float> link(fan.boundary_points.size());
+  for (std::size_t j = 0; j < link.size(); ++j)
+    link[j] = options.curve_link_spacings * local6[fan.boundary_points[j]];
+  for (const auto& curve : separate_boundary_curves(pts, fan.boundary_points, r_curve, link)) {
+    if (curve.size() < options.min_hole_points) continue;
+    std::size_t claimed = 0;
+    for (const Index p : curve)
+      claimed += in_hole[p] ? 1 : 0;
+    if (2 * claimed >= curve.size()) continue;
+    std::vector<Index> boundary;
+    for (const Index p : curve)
+      if (!in_hole[p]) boundary.push_back(p);
+    if (boundary.size() < options.min_hole_points) continue;
+    const PlaneFit fit = fit_plane(pts, boundary);
+    double radius = 0;
+    double parallel = 0;
+    std::size_t inward = 0;
+    for (const Index p : boundary) {
+      const Vec3f to_center = fit.center - pts[p];
+      radius += to_center.norm();
+      parallel += std::abs(fan.normals[p].dot(fit.normal));
+      if (fan.gap_direction[p].dot(to_center) > 0) ++inward;
+    }
+    parallel /= double(boundary.size());
+    const float mean_radius = float(radius / double(boundary.size()));
+    if (!(mean_radius > 0) || mean_radius > options.max_hole_radius) continue;
+    const RimCurveEvidence ev =
+        rim_curve_evidence(pts, tree, graph, local6, fan, boundary, fit, spacing, found);
+    // The tests, each a property of a gap in one sheet of the surface:
+    // - its rim's open fans face the centre (an open scan's outer border faces away);
+    // - its rim lies in the sheet (tangent planes agree with the curve's plane; a ring of
+    //   false boundary points around a limb or a crease around a tube has them across);
+    // - the rim goes around (angular sectors covered);
+    // - it is empty: the centre is far from every sample and nothing lies well inside;
+    // - it is wide for the sampling there: radius ≥ min_gap_spacings rim spacings (rings of
+    //   9–11 flagged points around locally sparse spots of bunny_closed are 1.3–1.8 wide,
+    //   the punched holes ≥ 2.26);
+    // - its rim is sampled like the surface next to it (the vertex-poor bottom cap of
+    //   bunny_closed, a density fall-off, has sparser rim points: ratio 1.7–2.5 vs 1.2–1.5).
+    const bool accept = double(inward) >= options.min_inward_fraction * double(boundary.size()) &&
+                        parallel >= options.min_rim_parallel &&
+                        ev.coverage >= options.min_rim_coverage &&
+                        ev.centre_gap >= options.min_curve_empty_ratio * mean_radius &&
+                        ev.interior <= options.max_interior_samples &&
+                        mean_radius >= options.min_gap_spacings * ev.rim_spacing &&
+                        ev.spacing_ratio <= options.max_rim_spacing_ratio;
+    if (!accept) {
+      ++diag.rejected_curves;
+      continue;
+    }
+    PlaneFit cfit = fit;
+    cfit.center = ev.centre;
+    Hole hole;
+    hole.center = ev.centre;
+    hole.normal = fit.normal;
+    hole.radius = mean_radius;
+    // No saddle from the fronts: the centre's distance to the samples is the field's value.
+    detail::finish_hole(hole, pts, fan, oriented, boundary, cfit, ev.coverage, ev.centre_gap,
+                        false);
+    for (const Index p : boundary) {
+      in_hole[p] = 1;
+      in_border[p] = 0;
+    }
+    holes.push_back(std::move(hole));
+    ++diag.curve_holes;
+  }
+}
+
+}  // namespace scanmend::detail
