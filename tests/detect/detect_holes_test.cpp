@@ -322,8 +322,12 @@ TEST(DetectHolesRealData, ClosedModelsHaveNoHoles) {
 TEST(DetectHolesRealData, BunnyClosedSparseCapIsNotAHole) {
   SCANMEND_REQUIRE_DATA(path, "bunny_closed.ply");
   const PointCloud cloud = read_ply(path).cloud;  // no hole by default: ClosedModelsHaveNoHoles
+  // With the plain statistical filter (outlier_neighbor_ratio 0, the default until 13 Dec) the
+  // cap's sparse vertices are dropped and the cap becomes a gap, which only the rim-density
+  // test rejects; with the neighbour-relative filter (now the default) they stay.
   DetectOptions options;
   options.max_rim_spacing_ratio = std::numeric_limits<float>::infinity();
+  options.outlier_neighbor_ratio = 0.0f;
   const auto r = detect_holes(cloud, options);
   ASSERT_GE(r.holes.size(), 1u);
   for (const Hole& h : r.holes)

@@ -107,8 +107,11 @@ struct DetectOptions {
   bool remove_outliers = true;
   /// An outlier must also score more than this many times the mean score of its own 16
   /// neighbours (0: no such test). The samples of a sparsely tessellated region score high
-  /// against the cloud but not against each other; docs/detect.md gives the measured trade-off.
-  float outlier_neighbor_ratio = 0.0f;
+  /// against the cloud but not against each other; dropping them made point-set gaps that
+  /// swallowed punched holes nearby and made false ones. 2 measured best on the benchmark
+  /// (docs/detect.md: punched recall 0.583 / 0.667 → 0.833 / 0.833); it keeps the Kinect frame's
+  /// flying pixels, which come in streaks.
+  float outlier_neighbor_ratio = 2.0f;
   ProgressCallback progress;  ///< stages "spacing", "boundary test", "distance field", "flood"
 };
 
