@@ -146,6 +146,30 @@ TEST(DetectHoles, HoleCentreLiesOnTheMissingCap) {
   }
 }
 
+TEST(DetectHoles, SparselySampledRegionIsNeitherOutliersNorAHole) {
+  // Non-uniform sampling: a polar cap sampled 6× more sparsely (2.4× the spacing), like a
+  // coarsely tessellated face of a mesh. Its samples score far above the cloud's mean
+  // neighbour distance, but not above their own neighbours': the neighbour-relative outlier
+  // test (default) keeps them, so the cap is no point-set gap. The plain statistical filter
+  // drops them.
+  const PointCloud dense = test::sample_sphere(12000);
+  PointCloud cloud;
+  std::size_t in_cap = 0;
+  for (std::size_t i = 0; i < dense.size(); ++i) {
+    const bool cap = dense.positions[i].z() > 0.7f;
+    if (cap && (in_cap++ % 6) != 0) continue;
+    cloud.positions.push_back(dense.positions[i]);
+  }
+  const auto r = detect_holes(cloud);
+  EXPECT_LT(r.diagnostics.outliers, 3u);
+  EXPECT_TRUE(r.holes.empty());
+  EXPECT_TRUE(r.border.empty());
+  DetectOptions plain;
+  plain.outlier_neighbor_ratio = 0.0f;
+  const auto p = detect_holes(cloud, plain);
+  EXPECT_GT(p.diagnostics.outliers, 10u);
+}
+
 // A bumpy open patch: its border is `border`, never a hole; a punched hole inside is a hole.
 PointCloud bumpy_plane(float spacing) {
   return test::sample_height_field(80, 80, spacing, [](float x, float y) {
