@@ -71,8 +71,13 @@ void thin_plate_displace(const HoleSetup& h, std::vector<Vec3f>& pts,
   // Over the whole copied band, unlike the hole's spline (near the rim only): the copy comes
   // from one source disc, and a fit to its near-rim points alone, which may leave sectors of the
   // annulus empty, swings inside the hole (bunny hole 2: 1.2 → 3-4.8 spacings, docs/fill.md).
-  const ThinPlateSpline copy_spline =
-      fit_spline(band_local, options.max_spline_points, h.band_outer);
+  // Its smoothing is chosen by cross-validation: on a noisy scan a nearly interpolating copy
+  // spline follows the copy band's noise, and T_hole − T_copy carries its swings into the hole
+  // (noisy armadillo 1.36 → 1.26 spacings, docs/fill.md). The hole's own spline stays nearly
+  // interpolating: any smoothing of it flattens the armadillo's dome (hole 0: 0.96 → 1.58 s
+  // with the smoothing scale held below one spacing).
+  const ThinPlateSpline copy_spline = fit_spline(band_local, options.max_spline_points,
+                                                 h.band_outer, options.cross_validate_copy_spline);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Vec3f l = f.to_local(pts[i]);
     const float dz = h.spline.height(l.x(), l.y()) - copy_spline.height(l.x(), l.y());

@@ -91,8 +91,11 @@ struct HoleSetup {
   bool in_band(const Vec3f& world, float spacing) const;
 };
 
-/// The thin-plate spline of at most `max_points` (evenly subsampled) of `local` points.
-ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale);
+/// The thin-plate spline of at most `max_points` (evenly subsampled) of `local` points: nearly
+/// interpolating (λ = 1e-4), or with the λ ≥ 1e-4 of least generalized cross-validation score
+/// when `cross_validated` (gcv_lambda).
+ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale,
+                           bool cross_validated);
 
 /// Builds `out` (not movable: band_tree points into band_pos). `ranking` may be null (smooth).
 void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const CandidateRanking* ranking,

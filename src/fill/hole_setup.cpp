@@ -60,12 +60,14 @@ std::vector<Index> sheet_component(const FillPreparation::Impl& s, std::span<con
   return out.size() >= 3 ? out : ball;
 }
 
-ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale) {
+ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale,
+                           bool cross_validated) {
   std::vector<Vec3f> pts;
   const std::size_t stride = local.size() / std::max<std::size_t>(max_points, 1) + 1;
   for (std::size_t i = 0; i < local.size(); i += stride)
     pts.push_back(local[i]);
-  return ThinPlateSpline(pts, scale);
+  constexpr double kLambda = 1e-4;  // nearly interpolating
+  return ThinPlateSpline(pts, scale, cross_validated ? gcv_lambda(pts, scale, kLambda) : kLambda);
 }
 
 std::vector<Vec3f> HoleSetup::near_rim(std::span<const Vec3f> world,
@@ -165,8 +167,8 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   const float sb = options.spline_band_spacings;
   h.spline_reach =
       sb > 0 ? sb * std::max(s.spacing, h.sample_spacing) : std::numeric_limits<float>::infinity();
-  h.spline =
-      fit_spline(h.near_rim(h.band_pos, h.band_local), options.max_spline_points, h.band_outer);
+  h.spline = fit_spline(h.near_rim(h.band_pos, h.band_local), options.max_spline_points,
+                        h.band_outer, false);
   // No sample lies farther from the centre than the farthest rim point: where the sheet curves
   // away from the plane, the outline's sectors can open wider than the hole.
   h.samples.clear();

@@ -1,8 +1,10 @@
 #include "scanmend/fill/smooth_fill.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 
 #include "scanmend/fill/laplace_warp.h"
 #include "scanmend/spatial/kd_tree.h"
@@ -73,6 +75,46 @@ Eigen::Vector2f ThinPlateSpline::gradient(float x, float y) const {
     if (r2 > 0) g += weights_(Eigen::Index(i)) * (std::log(r2) + 1) * d;  // ∇(½ r² log r²)
   }
   return (g / scale_).cast<float>();  // h is in world units, the argument was scaled
+}
+
+double gcv_lambda(std::span<const Vec3f> local, float scale, double min_lambda) {
+  const Eigen::Index n = Eigen::Index(local.size());
+  if (n < 5) return min_lambda;
+  const double sc = scale > 0 ? scale : 1;
+  Eigen::MatrixXd p(n, 3), k(n, n);
+  Eigen::VectorXd h(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    p.row(i) << 1, local[std::size_t(i)].x() / sc, local[std::size_t(i)].y() / sc;
+    h(i) = local[std::size_t(i)].z();
+  }
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j)
+      k(i, j) = tps_kernel((p.row(i).tail(2) - p.row(j).tail(2)).squaredNorm());
+  // With w = Q2 γ (Q2 spanning the complement of the affine part, so Pᵀw = 0), the system is
+  // (Q2ᵀ K Q2 + λ I) γ = Q2ᵀ h; with Q2ᵀ K Q2 = V D Vᵀ the residual h − fit = λ w has
+  // norm λ ‖(D + λ)⁻¹ Vᵀ Q2ᵀ h‖.
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(p);
+  const Eigen::MatrixXd q2 = (qr.householderQ() * Eigen::MatrixXd::Identity(n, n)).rightCols(n - 3);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(q2.transpose() * k * q2);
+  if (eig.info() != Eigen::Success) return min_lambda;
+  const Eigen::VectorXd d = eig.eigenvalues().cwiseMax(0.0);
+  const Eigen::VectorXd c = eig.eigenvectors().transpose() * (q2.transpose() * h);
+  // Generalized cross-validation (Craven & Wahba): V(λ) = N ‖r‖² / tr(I − A)², with
+  // r = λ w and tr(I − A) = Σ λ / (d_i + λ) (the affine part is fitted exactly).
+  auto gcv = [&](double lambda) {
+    const Eigen::ArrayXd f = lambda / (d.array() + lambda);
+    return (f * c.array()).matrix().squaredNorm() / std::max(f.sum() * f.sum(), 1e-300);
+  };
+  const double lo = std::log(min_lambda),
+               hi = std::log(std::max(1e3 * (d.maxCoeff() + 1), min_lambda));
+  double best = lo, best_v = gcv(min_lambda);
+  constexpr int kSteps = 120;
+  for (int i = 1; i <= kSteps; ++i) {
+    const double l = lo + (hi - lo) * i / kSteps;
+    const double v = gcv(std::exp(l));
+    if (v < best_v) best_v = v, best = l;
+  }
+  return std::exp(best);
 }
 
 HarmonicColors harmonic_colors(std::span<const Vec3f> fixed_points,

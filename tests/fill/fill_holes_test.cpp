@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include "fill_scenes.h"
+#include "scanmend/fill/smooth_fill.h"
 #include "scanmend/spatial/kd_tree.h"
 #include "support/fixtures.h"
 
@@ -88,6 +90,51 @@ TEST(FillHoles, ThinPlateDisplacementKeepsTheHolesCurvature) {
             << ", smooth " << es << '\n';
   EXPECT_LT(et, 0.75f * el);  // measured 0.28 vs 0.43 (the rest is the spline's dome error)
   EXPECT_LT(et, 0.75f * es);
+}
+
+/// Gaussian noise of deviation `sigma` added to every height (Box–Muller on a seeded mt19937, so
+/// the same on every standard library).
+PointCloud with_height_noise(PointCloud c, float sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  const auto uniform = [&] { return (float(rng()) + 0.5f) / 4294967296.f; };
+  for (Vec3f& p : c.positions)
+    p.z() += sigma * std::sqrt(-2 * std::log(uniform())) *
+             std::cos(2 * std::numbers::pi_v<float> * uniform());
+  return c;
+}
+
+// Cross-validation smooths noise and keeps shape: a smooth bowl sampled on a ring (the rim
+// band's shape), with and without noise; the spline is scored inside the ring, where it
+// extrapolates as the hole's surface does.
+TEST(ThinPlateSpline, CrossValidatedSmoothingFollowsTheNoise) {
+  const auto bowl = [](float x, float y) { return 0.02f * (x * x + y * y) + 0.1f * x; };
+  std::vector<Vec3f> clean, noisy;
+  PointCloud ring;
+  for (int i = -12; i <= 12; ++i)
+    for (int j = -12; j <= 12; ++j) {
+      const float r = std::hypot(float(i), float(j));
+      if (r >= 6.f && r < 10.f) ring.positions.emplace_back(float(i), float(j), bowl(i, j));
+    }
+  clean = ring.positions;
+  noisy = with_height_noise(ring, 0.3f, 11).positions;
+  const auto inner_error = [&](const ThinPlateSpline& t) {
+    double sum = 0;
+    int n = 0;
+    for (float x = -5; x <= 5; x += 1)
+      for (float y = -5; y <= 5; y += 1)
+        if (std::hypot(x, y) < 5.5f) sum += std::pow(t.height(x, y) - bowl(x, y), 2), ++n;
+    return std::sqrt(sum / n);
+  };
+  const double l_clean = gcv_lambda(clean, 10.f), l_noisy = gcv_lambda(noisy, 10.f);
+  const double e_interp = inner_error(ThinPlateSpline(noisy, 10.f));
+  const double e_gcv = inner_error(ThinPlateSpline(noisy, 10.f, l_noisy));
+  const double e_clean = inner_error(ThinPlateSpline(clean, 10.f, l_clean));
+  std::cout << "bowl inside a ring: lambda clean " << l_clean << ", noisy " << l_noisy
+            << "; RMS error clean " << e_clean << ", noisy interpolating " << e_interp
+            << ", noisy cross-validated " << e_gcv << '\n';
+  EXPECT_GT(l_noisy, 100 * l_clean);
+  EXPECT_LT(e_clean, 0.02);
+  EXPECT_LT(e_gcv, 0.5 * e_interp);
 }
 
 /// A flat top (z = 0, x ≤ edge_x) with a sharp edge into a slope of 4 (76°) down, sampled at

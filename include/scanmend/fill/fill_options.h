@@ -65,6 +65,10 @@ struct FillOptions {
   /// band's far points bend a nearly interpolating spline wildly inside the hole (rocker arm,
   /// docs/fill.md). 0 or less, or fewer than 12 such points: the whole band.
   float spline_band_spacings = 3.0f;
+  /// The copy's thin-plate surface (GeometryWarp::ThinPlate) is smoothed by the λ of least
+  /// generalized cross-validation score, so the noise of the copied band does not enter the
+  /// displacement T_hole − T_copy; false: nearly interpolating, like the hole's (docs/fill.md).
+  bool cross_validate_copy_spline = true;
   /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
   std::size_t max_spline_points = 400;
   ProgressCallback progress;  ///< stage "fill", one step per hole

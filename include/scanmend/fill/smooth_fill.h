@@ -36,6 +36,13 @@ class ThinPlateSpline {
   bool plane_only_ = false;
 };
 
+/// The smoothing λ (≥ `min_lambda`) of ThinPlateSpline(local, scale, λ) that minimizes the
+/// generalized cross-validation score (Craven & Wahba 1979): the λ that best predicts each
+/// height from the others, so white noise is smoothed and spatially coherent shape is kept.
+/// With the affine part projected out and the kernel diagonalized once, each λ costs O(N); λ
+/// is searched on a log grid up to 10³ × the largest kernel eigenvalue.
+double gcv_lambda(std::span<const Vec3f> local, float scale, double min_lambda = 1e-4);
+
 /// Harmonic interpolation of colours: free points get the Laplace solution with Dirichlet
 /// values at the fixed points.
 struct HarmonicColors {
