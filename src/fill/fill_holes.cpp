@@ -98,7 +98,17 @@ void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
     if (colored) out.colors.push_back(v.color.cwiseMax(0.f).cwiseMin(1.f));
   }
   if (colored && (!context_done || harmonic_color) && !out.positions.empty()) {
-    const HarmonicColors hc = harmonic_colors(h.band_pos, h.band_col, out.positions);
+    // The band holds only the sheet facing the rim's mean normal; the rim points turned away
+    // from it (a hole over a crease) are the nearest known colours of the samples beside them,
+    // and without them those samples take colours from across the hole (bunny_photo hole 2:
+    // mean ΔE 5.40 -> 3.85, docs/fill.md).
+    std::vector<Vec3f> fixed_pos = h.band_pos, fixed_col = h.band_col;
+    for (Index i : h.hole->boundary)
+      if (!std::binary_search(h.band.begin(), h.band.end(), i)) {
+        fixed_pos.push_back(s.cloud.positions[i]);
+        fixed_col.push_back(s.cloud.colors[i]);
+      }
+    const HarmonicColors hc = harmonic_colors(fixed_pos, fixed_col, out.positions);
     out.colors = hc.colors;
     rep.color_cg_iterations = hc.iterations;
     rep.color_cg_residual = hc.residual;
