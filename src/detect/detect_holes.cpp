@@ -63,8 +63,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   auto t0 = Clock::now();
   if (options.progress) options.progress("spacing", 0.0);
   std::vector<Index> kept;  // working point j is input point kept[j]
-  std::vector<Vec3f> pts = cloud.positions;
-  auto tree_ptr = std::make_unique<KdTree>(pts);
+  std::vector<Vec3f> pts;   // filled, with its tree and graph, by the outlier step
+  std::unique_ptr<KdTree> tree_ptr;
   KnnGraph graph;
   {
     OutlierOptions oo;
@@ -77,7 +77,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   diag.points_used = kept.size();
   const std::size_t n = pts.size();
   const KdTree& tree = *tree_ptr;
-  const SpacingStats spacing = estimate_spacing(tree);
+  // From the graph's rows: the same figures as estimate_spacing(tree), without its 100k queries.
+  const SpacingStats spacing = detail::spacing_from_graph(graph);
   result.spacing = spacing.median_kth;
   result.mean_nn = spacing.mean_nn;
   result.oriented_normals.assign(n_input, Vec3f::Zero());

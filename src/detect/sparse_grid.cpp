@@ -26,6 +26,40 @@ void dilate(std::vector<char>& mask, const int dims[3], int radius) {
   }
 }
 
+// A queued cell with the distance it was queued with: a later improvement makes it stale.
+struct Entry {
+  std::uint32_t cell;
+  float dist;
+};
+
+// Stable LSD radix sort of `entries` by cell (keys below 2^bits), 11 bits a pass: the rounds of
+// the transform hold up to a few 100k entries, where std::sort cost ~5 % of detection.
+void sort_by_cell(std::vector<Entry>& entries, std::vector<Entry>& scratch, int bits) {
+  if (entries.size() < 256) {
+    std::stable_sort(entries.begin(), entries.end(),
+                     [](const Entry& l, const Entry& r) { return l.cell < r.cell; });
+    return;
+  }
+  constexpr int kRadixBits = 11;
+  constexpr std::size_t kBins = std::size_t(1) << kRadixBits;
+  scratch.resize(entries.size());
+  std::size_t count[kBins];
+  for (int shift = 0; shift < bits; shift += kRadixBits) {
+    std::fill(count, count + kBins, 0);
+    for (const Entry& e : entries)
+      ++count[e.cell >> shift & (kBins - 1)];
+    std::size_t offset = 0;
+    for (std::size_t& c : count) {
+      const std::size_t here = c;
+      c = offset;
+      offset += here;
+    }
+    for (const Entry& e : entries)
+      scratch[count[e.cell >> shift & (kBins - 1)]++] = e;
+    entries.swap(scratch);
+  }
+}
+
 }  // namespace
 
 void SparseGrid::cell_of(const Vec3f& p, int& x, int& y, int& z) const {
@@ -91,16 +125,15 @@ SparseGrid::SparseGrid(std::span<const Vec3f> points, float cell_size, int band_
   const float limit = float(band_cells) * h;
   const std::size_t nbuckets = std::size_t(std::ceil(limit / quantum)) + 2;
   // Entries carry the distance they were queued with: a later improvement makes them stale.
-  struct Entry {
-    std::uint32_t cell;
-    float dist;
-  };
   std::vector<std::vector<Entry>> buckets(nbuckets);
   for (std::size_t c = 0; c < cells; ++c)
     if (occupied[c])
       buckets[std::min(nbuckets - 1, std::size_t(dist[c] / quantum))].push_back(
           {std::uint32_t(c), dist[c]});
-  std::vector<Entry> round;
+  std::vector<Entry> round, sort_scratch;
+  int cell_bits = 1;
+  while (cell_bits < 32 && (std::size_t(1) << cell_bits) < cells)
+    ++cell_bits;
   for (std::size_t b = 0; b < nbuckets; ++b) {
     // In rounds: cells pushed into the bucket being scanned wait for the next round. Each round
     // is scanned in cell order, so memory is walked block by block instead of at random (the
@@ -108,15 +141,23 @@ SparseGrid::SparseGrid(std::span<const Vec3f> points, float cell_size, int band_
     while (!buckets[b].empty()) {
       round.swap(buckets[b]);
       buckets[b].clear();
-      std::sort(round.begin(), round.end(), [](const Entry& l, const Entry& r) {
-        return l.cell < r.cell || (l.cell == r.cell && l.dist < r.dist);
-      });
+      // By cell only: two entries of one cell have different distances, so at most one of them
+      // is current and their relative order cannot matter.
+      sort_by_cell(round, sort_scratch, cell_bits);
+      std::uint32_t block_slot = ~std::uint32_t(0);
+      int bx0 = 0, by0 = 0, bz0 = 0;
       for (std::size_t j = 0; j < round.size(); ++j) {
         const Entry e = round[j];
         const std::uint32_t c = e.cell;
         if (e.dist != dist[c]) continue;  // stale
-        int x, y, z;
-        coords(c, x, y, z);
+        // coords(c) without its three divisions for each cell: sorted, a round visits its
+        // cells block by block.
+        if (c / kBlockCells != block_slot) {
+          block_slot = c / kBlockCells;
+          coords(std::size_t(block_slot) * kBlockCells, bx0, by0, bz0);
+        }
+        const int local = int(c % kBlockCells);
+        const int x = bx0 + (local & 7), y = by0 + (local >> 3 & 7), z = bz0 + (local >> 6);
         const Vec3f& p = points[src[c]];
         for (int dz = -1; dz <= 1; ++dz)
           for (int dy = -1; dy <= 1; ++dy)
