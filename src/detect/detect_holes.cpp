@@ -78,7 +78,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   const std::size_t n = pts.size();
   const KdTree& tree = *tree_ptr;
   // From the graph's rows: the same figures as estimate_spacing(tree), without its 100k queries.
-  const SpacingStats spacing = detail::spacing_from_graph(graph);
+  const SpacingStats spacing = estimate_spacing(graph);
   result.spacing = spacing.median_kth;
   result.mean_nn = spacing.mean_nn;
   result.oriented_normals.assign(n_input, Vec3f::Zero());

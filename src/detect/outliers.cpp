@@ -9,43 +9,6 @@
 #include "sparse_grid.h"
 
 namespace scanmend::detail {
-namespace {
-
-// As estimate_spacing's: the q-quantile by the nearest-rank rule; reorders `values`.
-float quantile(std::vector<float>& values, double q) {
-  const std::size_t rank =
-      std::min(values.size() - 1, std::size_t(std::floor(q * double(values.size() - 1) + 0.5)));
-  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(rank), values.end());
-  return values[rank];
-}
-
-}  // namespace
-
-SpacingStats spacing_from_graph(const KnnGraph& graph, const SpacingOptions& options) {
-  SpacingStats stats;
-  const std::size_t n = graph.size();
-  if (n < 2) return stats;
-  const std::size_t k = std::clamp<std::size_t>(options.k, 1, n - 1);
-  SCANMEND_CHECK(graph.k >= k, "spacing_from_graph: graph rows shorter than the rank");
-  const std::size_t samples = std::clamp<std::size_t>(options.max_samples, 1, n);
-  stats.k = k;
-  stats.samples = samples;
-  std::vector<float> nn(samples), kth(samples);
-  for (std::size_t s = 0; s < samples; ++s) {
-    const Index i = Index(s * n / samples);
-    const auto d2 = graph.sq_distances_of(i);
-    nn[s] = std::sqrt(d2[0]);
-    kth[s] = std::sqrt(d2[k - 1]);
-  }
-  double sum = 0;  // in index order, as estimate_spacing sums
-  for (const float d : nn)
-    sum += d;
-  stats.mean_nn = float(sum / double(samples));
-  stats.median_nn = quantile(nn, 0.5);
-  stats.median_kth = quantile(kth, 0.5);
-  stats.p90_kth = quantile(kth, 0.9);
-  return stats;
-}
 
 void remove_outliers_keeping_graph(std::span<const Vec3f> positions, const OutlierOptions& options,
                                    std::vector<Vec3f>& pts, std::unique_ptr<KdTree>& tree_ptr,

@@ -31,10 +31,4 @@ void remove_outliers_keeping_graph(std::span<const Vec3f> positions, const Outli
                                    std::vector<Vec3f>& pts, std::unique_ptr<KdTree>& tree_ptr,
                                    KnnGraph& graph, std::vector<Index>& kept);
 
-/// estimate_spacing(tree, options) of the graph's points, read off the graph's rows instead of
-/// queried again: the same sampled points (evenly by index) and, since a row holds a point's
-/// nearest other points in the tree's order, the same distances (needs graph.k ≥ options.k or
-/// graph.k = #P − 1).
-SpacingStats spacing_from_graph(const KnnGraph& graph, const SpacingOptions& options = {});
-
 }  // namespace scanmend::detail

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scanmend/core/error.h"
+#include "scanmend/spatial/knn_graph.h"
 #include "scanmend/spatial/spacing.h"
 #include "support/fixtures.h"
 
@@ -46,6 +48,30 @@ TEST(Spacing, SubsamplesDeterministically) {
   EXPECT_NEAR(full.median_kth, std::sqrt(4 * std::numbers::pi / 30000.0), 0.25 * full.median_kth);
   EXPECT_LE(full.median_nn, full.median_kth);
   EXPECT_LE(full.median_kth, full.p90_kth);
+}
+
+TEST(Spacing, FromAKnnGraphEqualsFromTheTree) {
+  // The detector reads the spacing off the graph it has built anyway: same sampled points, same
+  // distances, so the same figures bit for bit, also when the cloud is subsampled.
+  PointCloud sphere = test::sample_sphere(5000);
+  test::add_gaussian_noise(sphere, 0.002f, 3);
+  KdTree tree(sphere.positions);
+  const KnnGraph graph = build_knn_graph(tree, 8);
+  for (const std::size_t max_samples : {std::size_t(1000), std::size_t(100000)}) {
+    SpacingOptions options;
+    options.max_samples = max_samples;
+    const SpacingStats a = estimate_spacing(tree, options);
+    const SpacingStats b = estimate_spacing(graph, options);
+    EXPECT_EQ(a.samples, b.samples);
+    EXPECT_EQ(a.k, b.k);
+    EXPECT_EQ(a.mean_nn, b.mean_nn);
+    EXPECT_EQ(a.median_nn, b.median_nn);
+    EXPECT_EQ(a.median_kth, b.median_kth);
+    EXPECT_EQ(a.p90_kth, b.p90_kth);
+  }
+  SpacingOptions deeper;
+  deeper.k = 12;  // rows of 8 cannot give the 12th neighbour
+  EXPECT_THROW(estimate_spacing(graph, deeper), PreconditionError);
 }
 
 TEST(Spacing, TinyClouds) {

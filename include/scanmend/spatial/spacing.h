@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
 
 namespace scanmend {
 
@@ -29,5 +30,10 @@ struct SpacingStats {
 
 /// Estimates the spacing of the points of `tree`. All zeros for clouds of fewer than 2 points.
 SpacingStats estimate_spacing(const KdTree& tree, const SpacingOptions& options = {});
+
+/// The same figures read off an existing kNN graph instead of queried again: the same sampled
+/// points (evenly by index) and, since a row holds a point's nearest other points in the tree's
+/// order, the same distances. Needs graph.k ≥ options.k or graph.k = #P − 1 (PreconditionError).
+SpacingStats estimate_spacing(const KnnGraph& graph, const SpacingOptions& options = {});
 
 }  // namespace scanmend
