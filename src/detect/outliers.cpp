@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "scanmend/core/error.h"
+#include "scanmend/geometry/remove_outliers.h"
 
 #include "sparse_grid.h"
 
@@ -25,27 +26,14 @@ void remove_outliers_keeping_graph(std::span<const Vec3f> positions, const Outli
     // the shared graph). On evenly sampled surfaces σ is tiny, and the points of a hole's rim
     // (neighbours on one side only, score ~1.3× the mean) exceed mean + 3σ: they must stay. An
     // outlier must also score more than twice the mean neighbour distance.
-    std::vector<float> score(n_input);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n_input); ++t) {
-      const auto d2 = graph.sq_distances_of(Index(t));
-      double sum = 0;
-      for (std::size_t j = 0; j < 16; ++j)
-        sum += std::sqrt(double(d2[j]));
-      score[std::size_t(t)] = float(sum / 16.0);
-    }
-    double sum = 0;  // serial, in index order: thread-count independent
-    for (const float v : score)
-      sum += v;
-    const double mean = sum / double(n_input);
-    double var = 0;
-    for (const float v : score)
-      var += (v - mean) * (v - mean);
-    const double threshold = mean + 3.0 * std::sqrt(var / double(n_input - 1));
+    const NeighborDistanceScores scores = neighbor_distance_scores(graph, 16);
+    const std::vector<float>& score = scores.score;
+    const double mean = scores.mean;
+    const double threshold = mean + 3.0 * scores.stddev;
     // With outlier_neighbor_ratio > 0 it must also stand out from its own neighbours: the
     // samples of a sparsely tessellated region (the dragon's base, triangles 5–7× the median
     // edge) score high against the cloud but not against each other, and dropping them makes
-    // point-set gaps (docs/detect.md: off by default, not a net gain on the benchmark).
+    // point-set gaps (docs/detect.md: on by default, ratio 2).
     for (Index i = 0; i < n_input; ++i) {
       bool outlier = score[i] > threshold && score[i] > 2.0 * mean;
       if (outlier && options.neighbor_ratio > 0) {

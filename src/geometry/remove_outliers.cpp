@@ -7,6 +7,30 @@
 
 namespace scanmend {
 
+NeighborDistanceScores neighbor_distance_scores(const KnnGraph& graph, std::size_t k) {
+  SCANMEND_CHECK(k >= 1 && k <= graph.k, "neighbor_distance_scores: k must be in 1..graph.k");
+  const std::size_t n = graph.size();
+  NeighborDistanceScores out;
+  out.score.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n); ++t) {
+    double sum = 0;
+    for (const float d2 : graph.sq_distances_of(Index(t)).first(k))
+      sum += std::sqrt(double(d2));
+    out.score[std::size_t(t)] = float(sum / double(k));
+  }
+  // Serial sums in index order: the same statistics whatever the thread count.
+  double sum = 0;
+  for (const float s : out.score)
+    sum += s;
+  out.mean = n ? sum / double(n) : 0.0;
+  double var = 0;
+  for (const float s : out.score)
+    var += (s - out.mean) * (s - out.mean);
+  out.stddev = n > 1 ? std::sqrt(var / double(n - 1)) : 0.0;
+  return out;
+}
+
 OutlierResult remove_statistical_outliers(const KdTree& tree, const OutlierOptions& options) {
   SCANMEND_CHECK(options.std_ratio >= 0, "remove_statistical_outliers: std_ratio must be >= 0");
   OutlierResult result;
@@ -17,23 +41,9 @@ OutlierResult remove_statistical_outliers(const KdTree& tree, const OutlierOptio
       result.inliers.push_back(i);
     return result;
   }
-  std::vector<float> score(n);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n); ++t) {
-    double sum = 0;
-    for (const float d2 : graph.sq_distances_of(Index(t)))
-      sum += std::sqrt(double(d2));
-    score[std::size_t(t)] = float(sum / double(graph.k));
-  }
-  // Serial sums in index order: the same statistics whatever the thread count.
-  double sum = 0;
-  for (const float s : score)
-    sum += s;
-  const double mean = sum / double(n);
-  double var = 0;
-  for (const float s : score)
-    var += (s - mean) * (s - mean);
-  const double stddev = n > 1 ? std::sqrt(var / double(n - 1)) : 0.0;
+  const NeighborDistanceScores scores = neighbor_distance_scores(graph, graph.k);
+  const double mean = scores.mean, stddev = scores.stddev;
+  const std::vector<float>& score = scores.score;
   const double threshold = mean + double(options.std_ratio) * stddev;
   for (Index i = 0; i < n; ++i)
     (score[i] > threshold ? result.outliers : result.inliers).push_back(i);

@@ -7,6 +7,7 @@
 
 #include "scanmend/core/types.h"
 #include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
 
 namespace scanmend {
 
@@ -21,6 +22,16 @@ struct OutlierResult {
   float mean_distance = 0;      ///< mean over all points of their mean neighbour distance
   float stddev = 0;             ///< standard deviation of that per-point score
 };
+
+/// The statistical outlier score of every point: its mean distance to its first `k` neighbours in
+/// `graph` (k ≤ graph.k), with the mean and sample standard deviation over the points, summed
+/// serially in index order (the same figures whatever the thread count).
+struct NeighborDistanceScores {
+  std::vector<float> score;  ///< #P
+  double mean = 0;
+  double stddev = 0;  ///< 0 for fewer than 2 points
+};
+NeighborDistanceScores neighbor_distance_scores(const KnnGraph& graph, std::size_t k);
 
 /// Statistical outlier removal (as PCL's StatisticalOutlierRemoval and Open3D's
 /// remove_statistical_outlier): a point is an outlier when its mean distance to its k nearest
