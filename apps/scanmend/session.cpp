@@ -69,14 +69,9 @@ ReadResult Session::read_input(const std::filesystem::path& path) {
   begin_stage("read");
   ReadResult result = read_point_cloud(path, ro);
   end_stage();
+  // The readers name the file in each warning (including the dropped and merged counts).
   for (const auto& w : result.diagnostics.warnings)
-    warn(path.string() + ": " + w);
-  if (result.diagnostics.dropped_nonfinite)
-    warn(path.string() + ": dropped " + std::to_string(result.diagnostics.dropped_nonfinite) +
-         " points with NaN/Inf coordinates");
-  if (result.diagnostics.merged_duplicates)
-    info(path.string() + ": merged " + std::to_string(result.diagnostics.merged_duplicates) +
-         " duplicate points");
+    warn(w);
   return result;
 }
 

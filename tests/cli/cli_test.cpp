@@ -92,6 +92,22 @@ TEST(Cli, BadInputExitsWithTwoAndOneLine) {
   EXPECT_FALSE(fs::exists(out)) << "no partial output on bad input";
 }
 
+TEST(Cli, ReaderWarningNamesTheFileOnceAndIsPrintedOnce) {
+  const auto dir = test::temp_dir("cli");
+  const fs::path dup = dir / "dup.ply";
+  std::ofstream(dup) << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                        "property float y\nproperty float z\nend_header\n"
+                        "0 0 0\n1 0 0\n0 1 0\n0 0 0\n";
+  const CliRun r = run_cli("info '" + dup.string() + "'", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  const std::string name = dup.string();
+  const std::size_t first = r.err.find(name);
+  ASSERT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(name, first + name.size()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("merged 1"), std::string::npos) << r.err;
+}
+
 TEST(Cli, RefusesToOverwriteTheInput) {
   const auto dir = test::temp_dir("cli");
   const fs::path copy = dir / "in.ply";
