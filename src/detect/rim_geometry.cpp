@@ -8,6 +8,13 @@
 
 namespace scanmend::detail {
 
+namespace {
+// Rim spread about its plane, over the cone lift, below which the paraboloid is used and above
+// which the cone is (cap_height).
+constexpr double kPlanarRimSpread = 0.25;
+constexpr double kBentRimSpread = 0.45;
+}  // namespace
+
 PlaneFit fit_plane(std::span<const Vec3f> pts, std::span<const Index> ids) {
   Vec3d mean = Vec3d::Zero();
   for (const Index i : ids)
@@ -99,7 +106,11 @@ float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
                  std::span<const Index> ids, const PlaneFit& fit, const Vec3f& center) {
   std::vector<float> heights;
   heights.reserve(ids.size());
+  double z_sum = 0, z_sq = 0;
   for (const Index p : ids) {
+    const double z = (pts[p] - center).dot(fit.normal);
+    z_sum += z;
+    z_sq += z * z;
     Vec3f ni = normals[p];
     const float up = ni.dot(fit.normal);
     if (up < 0) ni = -ni;
@@ -113,7 +124,22 @@ float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
   }
   if (heights.empty()) return 0.0f;
   std::nth_element(heights.begin(), heights.begin() + long(heights.size() / 2), heights.end());
-  return heights[heights.size() / 2];
+  const float paraboloid = heights[heights.size() / 2];
+  // Paraboloid or cone. The paraboloid (m ρ / 2) is right on a curved cap, whose rim lies in
+  // its plane; across a bend between flat faces the faces' tangent planes continue straight to
+  // the centre (the cone, m ρ, twice as high), and the rim leaves its plane, dipping on the
+  // faces and rising along the bend. So the rim's spread about its plane, over the cone's lift,
+  // blends the two: ≤ 0.25 paraboloid, ≥ 0.45 cone, linear between. Measured on the
+  // benchmark's 24 true rims (docs/detect.md): 0.06–0.29 where the paraboloid is within 0.12
+  // radii of the true centre, 0.37–1.37 where more lift is needed (rims across creases of the
+  // rocker arm, a knob of the armadillo); a sharp roof gives 0.43–0.49, a cylinder 0.35.
+  const double n_ids = double(ids.size());
+  const double spread = std::sqrt(std::max(0.0, z_sq / n_ids - (z_sum / n_ids) * (z_sum / n_ids)));
+  const double cone = 2.0 * double(paraboloid);
+  if (!(std::abs(cone) > 0)) return paraboloid;
+  const double t = std::clamp(
+      (spread / std::abs(cone) - kPlanarRimSpread) / (kBentRimSpread - kPlanarRimSpread), 0.0, 1.0);
+  return float((1.0 + t) * double(paraboloid));
 }
 
 std::vector<float> local_spacings(const KnnGraph& graph) {

@@ -39,12 +39,15 @@ struct InnerRim {
 InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit,
                    const Vec3f& center);
 
-// Height above the rim's plane of the surface missing from a hole, at `center` (in that plane):
-// the paraboloid z = k ρ² continuing the rim's tangent planes across the gap. A rim point at
+// Height above the rim's plane of the surface missing from a hole, at `center` (in that plane).
+// The paraboloid z = k ρ² continuing the rim's tangent planes across the gap: a rim point at
 // distance ρ whose surface rises towards the centre with slope m implies k = m / (2ρ), i.e. a
-// height m ρ / 2 at the centre; the median over the rim is robust to stray points. On a curved
-// surface the rim's plane cuts the missing cap's chord, 0.25–0.45 radii from the cap itself
-// (measured on the benchmark's punched holes, whose centres lie on the removed surface).
+// height m ρ / 2 at the centre (the median over the rim is robust to stray points); right on a
+// curved cap, whose rim lies in its plane. A rim that leaves its plane (spread about it ≥ 0.45
+// of m ρ) lies across a bend between flat faces, whose tangent planes continue straight to the
+// centre: the cone, m ρ; the two are blended between spreads 0.25 and 0.45. On a curved surface
+// the rim's plane cuts the missing cap's chord, 0.25–0.45 radii from the cap itself (measured on
+// the benchmark's punched holes, whose centres lie on the removed surface).
 float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
                  std::span<const Index> ids, const PlaneFit& fit, const Vec3f& center);
 
