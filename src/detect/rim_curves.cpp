@@ -64,7 +64,7 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
     //   bunny_closed, a density fall-off, has sparser rim points: ratio 1.7–2.5 vs 1.2–1.5).
     const bool accept = double(inward) >= options.min_inward_fraction * double(boundary.size()) &&
                         parallel >= options.min_rim_parallel &&
-                        ev.coverage >= options.min_rim_coverage &&
+                        ev.coverage >= options.min_curve_coverage &&
                         ev.centre_gap >= options.min_curve_empty_ratio * mean_radius &&
                         ev.interior <= options.max_interior_samples &&
                         mean_radius >= options.min_gap_spacings * ev.rim_spacing &&

@@ -55,9 +55,15 @@ struct DetectOptions {
   /// Smallest hole: the distance value (in cells) at the hole's saddle must reach this. The
   /// paper's fronts cannot tell a gap of one cell from the sampling itself.
   float min_saddle_cells = 2.0f;
-  /// A membrane is a hole only when its rim points cover at least this fraction of the angular
-  /// sectors around its centre (a rim all around the gap, not a tip or a crease).
-  float min_rim_coverage = 0.6f;
+  /// A membrane is a hole only when its rim points cover at least this fraction of the 36
+  /// angular sectors around its centre (a rim all around the gap, not a tip or a crease).
+  /// Measured (docs/detect.md): the membranes of the complete models cover ≤ 0.39, a false one
+  /// on the Kinect frame 0.50; a sparse rim of n points fills at most n sectors, and the noisy
+  /// rocker arm's hole 3 (44 points) covers 0.56, which 0.6 missed.
+  float min_rim_coverage = 0.55f;
+  /// The same for a rim curve (no membrane: a curve has less evidence of a gap than a
+  /// membrane the fronts stopped at, and rings of 0.53 occur on the complete models).
+  float min_curve_coverage = 0.6f;
   /// A hole's centre must be at least this fraction of its radius from every sample (the gap is
   /// empty); 0 disables the test.
   float min_empty_ratio = 0.5f;
