@@ -380,7 +380,17 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     }
     // A rim encloses empty space: the gap's centre is far from every sample. A chain of
     // boundary points along a crease or an anisotropic sampling has samples at its centroid.
-    const float empty = std::sqrt(tree.nearest(fit.center).sq_distance) / mean_radius;
+    // The centre is the inner rim's area centroid (the hole's centre before its lift, step 8),
+    // not the mean of the points, which leans towards a rim's densely flagged side.
+    float empty;
+    {
+      detail::InnerRim ir = inner_rim(pts, boundary, fit, fit.center);
+      ir = inner_rim(pts, boundary, fit, ir.centroid);
+      double r = 0;
+      for (const Index p : boundary)
+        r += (pts[p] - ir.centroid).norm();
+      empty = std::sqrt(tree.nearest(ir.centroid).sq_distance) / float(r / double(boundary.size()));
+    }
     if (!far && empty < options.min_empty_ratio) {
       ++diag.rejected_empty;
       continue;

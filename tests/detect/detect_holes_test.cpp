@@ -297,8 +297,9 @@ TEST(DetectHoles, IndicesReferToTheInputEvenWithOutliers) {
 }
 
 // bunny_scan's real holes are the loops of its mesh's boundary edges. Not all 5 are found yet
-// (detect_eval prints how many: 3 of 5, docs/detect.md); what is asserted is that what is found
-// is real: at least the three measured holes, each lying on the mesh's boundary, and no border.
+// (4 of 5, docs/detect.md: the 22-vertex loop is missed); what is asserted is that what is
+// found is real: at least the four measured holes, each lying on the mesh's boundary, and no
+// border.
 TEST(DetectHolesRealData, BunnyScanHolesLieOnItsMeshBoundary) {
   SCANMEND_REQUIRE_DATA(path, "bunny_scan.ply");
   const PointCloud cloud = read_ply(path).cloud;
@@ -318,7 +319,7 @@ TEST(DetectHolesRealData, BunnyScanHolesLieOnItsMeshBoundary) {
     }
   ASSERT_FALSE(rim.empty());
   const KdTree rim_tree(rim);
-  EXPECT_GE(r.holes.size(), 3u);
+  EXPECT_GE(r.holes.size(), 4u);
   EXPECT_LE(r.holes.size(), 5u);
   EXPECT_TRUE(r.border.empty());
   for (const Hole& h : r.holes) {

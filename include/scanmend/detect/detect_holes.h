@@ -64,9 +64,10 @@ struct DetectOptions {
   /// The same for a rim curve (no membrane: a curve has less evidence of a gap than a
   /// membrane the fronts stopped at, and rings of 0.53 occur on the complete models).
   float min_curve_coverage = 0.6f;
-  /// A hole's centre must be at least this fraction of its radius from every sample (the gap is
-  /// empty); 0 disables the test.
-  float min_empty_ratio = 0.5f;
+  /// A membrane hole's centre (the inner rim's centroid) must be at least this fraction of its
+  /// mean rim radius from every sample (the gap is empty); 0 disables the test. Measured
+  /// (docs/detect.md): true holes 0.46–0.92, the membranes rejected by it 0.20–0.38.
+  float min_empty_ratio = 0.42f;
   /// Let the fronts run through the space beyond the band (one plateau at +inf, the paper's
   /// "outer bounding space"). Off, the fronts stay in the band, so the two sides of an open
   /// sheet stay apart and a hole in it separates two fronts like a hole in a closed surface.
