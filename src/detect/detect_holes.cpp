@@ -294,8 +294,11 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   }
   // Rim tolerance of §5.4: neighbouring boundary points closer than this belong to one curve.
   const float r_curve = std::max(2.5f * spacing.median_kth, 1.5f * h);
-  // Boundary points this close to a rim point join it (one spacing: the next point along the rim).
-  const float r_grow = 1.5f * spacing.median_kth;
+  // Boundary points this close to a rim point join it: one spacing (the next point along the
+  // rim) for the border decision; `hole_rim_grow_spacings` for a hole's boundary (the border
+  // decisions stay those of 1.5 spacings: 2.5 changed them on the Kinect frame).
+  const float r_grow_border = 1.5f * spacing.median_kth;
+  const float r_grow_hole = options.hole_rim_grow_spacings * spacing.median_kth;
   // Fraction of a rim's points whose widest open-fan gap faces `centre`.
   auto inward_fraction = [&](const std::vector<Index>& rim, const Vec3f& centre) {
     std::size_t inward = 0;
@@ -319,31 +322,35 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
         far = far || membranes[i].touches_far;
         two_sides = two_sides || membranes[i].sides.size() >= 2;
       }
-    // The rim's boundary points plus the boundary points next to them (the membrane's cells
-    // need not reach every rim point's Voronoi region), then the §5.4 curve separation: only
-    // curves of real size are kept, which drops isolated noise points.
-    std::vector<Index> boundary = rim;
-    for (const Index p : rim) {
-      tree.radius(pts[p], r_grow, found);
-      for (const Neighbor& nb : found)
-        if (fan.boundary[nb.index]) boundary.push_back(nb.index);
-    }
-    std::sort(boundary.begin(), boundary.end());
-    boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
-    auto curves = separate_boundary_curves(pts, boundary, r_curve);
-    std::size_t largest = 0;
-    for (const auto& cv : curves)
-      largest = std::max(largest, cv.size());
-    boundary.clear();
-    for (const auto& cv : curves)
-      if (cv.size() >= std::max<std::size_t>(3, largest / 10))
-        boundary.insert(boundary.end(), cv.begin(), cv.end());
-    std::sort(boundary.begin(), boundary.end());
+    // The rim's boundary points plus the boundary points within `r_grow` of them (the
+    // membrane's cells need not reach every rim point's Voronoi region), then the §5.4 curve
+    // separation: only curves of real size are kept, which drops isolated noise points.
+    auto grown = [&](float r_grow) {
+      std::vector<Index> out = rim;
+      for (const Index p : rim) {
+        tree.radius(pts[p], r_grow, found);
+        for (const Neighbor& nb : found)
+          if (fan.boundary[nb.index]) out.push_back(nb.index);
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      const auto curves = separate_boundary_curves(pts, out, r_curve);
+      std::size_t largest = 0;
+      for (const auto& cv : curves)
+        largest = std::max(largest, cv.size());
+      out.clear();
+      for (const auto& cv : curves)
+        if (cv.size() >= std::max<std::size_t>(3, largest / 10))
+          out.insert(out.end(), cv.begin(), cv.end());
+      std::sort(out.begin(), out.end());
+      return out;
+    };
+    std::vector<Index> boundary = grown(r_grow_border);
     if (boundary.size() < options.min_hole_points) {
       ++diag.rejected_small;
       continue;
     }
-    const PlaneFit fit = fit_plane(pts, boundary);
+    PlaneFit fit = fit_plane(pts, boundary);
     // A membrane that runs out of the band is a border only when its rim faces away from the
     // rim's centre, as an open scan's outer border does; a hole's rim faces its centre however
     // far its membrane runs (a large hole, or one next to a sharp edge whose tangent wedge
@@ -356,6 +363,10 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     } else {
       if (far) ++diag.far_holes;
       far = false;
+    }
+    if (!far) {
+      boundary = grown(r_grow_hole);
+      fit = fit_plane(pts, boundary);
     }
     const float coverage = angular_coverage(pts, boundary, fit);
     if (!far && options.require_two_sides && !two_sides) {

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "scanmend/detect/detect_holes.h"
+#include "scanmend/io/ply.h"
+#include "support/data_path.h"
 #include "support/fixtures.h"
 
 namespace scanmend {
@@ -49,6 +51,36 @@ TEST(HoleCentre, HoleOnAFlatPlaneIsNotLifted) {
   ASSERT_EQ(r.holes.size(), 1u);
   EXPECT_LT(std::abs(r.holes[0].center.z()), 1e-3f);
   EXPECT_LT((r.holes[0].center - centre).norm(), 0.05f * 0.2f);
+}
+
+// A hole whose rim the open-fan test flags only sparsely: the benchmark's armadillo hole 3
+// (a ball of radius 7.21 on a knob). Its membrane cells' nearest samples are 22 points covering
+// half of the 36 sectors; with the boundary points within 2.5 spacings of them (the default
+// hole_rim_grow_spacings) the rim goes around and the hole is found, centred within half its
+// radius; with 1.5, the value before, it is not found.
+TEST(HoleCentreRealData, SparselyFlaggedRimOfArmadilloHoleIsFound) {
+  SCANMEND_REQUIRE_DATA(path, "armadillo.ply");
+  PointCloud cloud = read_ply(path).cloud;
+  // The benchmark's four holes of this case (bench/fidelity, armadillo_holes): hole 3 is the
+  // one under test; the others change the sampling spacing and so the grid.
+  const Vec3f centre(50.2542f, 88.6476f, -28.3255f);
+  const float radius = 7.21347f;
+  test::punch_ball_hole(cloud, Vec3f(58.1349f, 69.1010f, -5.41529f), 15.4070f);
+  test::punch_ball_hole(cloud, Vec3f(20.3236f, 77.1077f, 11.2750f), 6.74190f);
+  test::punch_ball_hole(cloud, Vec3f(-9.60096f, 77.2361f, -26.9690f), 8.57883f);
+  test::punch_ball_hole(cloud, centre, radius);
+  auto matched = [&](const HoleDetectionResult& r) {
+    int count = 0;
+    for (const Hole& h : r.holes)
+      count += (h.center - centre).norm() <= 0.5f * radius;
+    return count;
+  };
+  const auto r = detect_holes(cloud);
+  EXPECT_EQ(r.holes.size(), 4u);
+  EXPECT_EQ(matched(r), 1);
+  DetectOptions narrow;
+  narrow.hole_rim_grow_spacings = 1.5f;
+  EXPECT_EQ(matched(detect_holes(cloud, narrow)), 0);
 }
 
 }  // namespace

@@ -64,6 +64,12 @@ struct DetectOptions {
   /// The same for a rim curve (no membrane: a curve has less evidence of a gap than a
   /// membrane the fronts stopped at, and rings of 0.53 occur on the complete models).
   float min_curve_coverage = 0.6f;
+  /// A membrane hole's boundary: its rim points plus the boundary points within this many
+  /// spacings of them. The membrane cells' nearest samples are only part of a sparse first row;
+  /// the open-fan test flags the rest of the rim a spacing or two behind. 2.5 measured better
+  /// than 1.5 (docs/detect.md: armadillo's sparse hole 3 found, punched boundary recall
+  /// 0.861 / 0.884 → 0.940 / 0.920 clean / noisy), 2.0 in between without that hole.
+  float hole_rim_grow_spacings = 2.5f;
   /// A membrane hole's centre (the inner rim's centroid) must be at least this fraction of its
   /// mean rim radius from every sample (the gap is empty); 0 disables the test. Measured
   /// (docs/detect.md): true holes 0.46–0.92, the membranes rejected by it 0.20–0.38.
