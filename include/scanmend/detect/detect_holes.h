@@ -55,12 +55,25 @@ struct DetectOptions {
   /// Smallest hole: the distance value (in cells) at the hole's saddle must reach this. The
   /// paper's fronts cannot tell a gap of one cell from the sampling itself.
   float min_saddle_cells = 2.0f;
-  /// A membrane is a hole only when its rim points cover at least this fraction of the angular
-  /// sectors around its centre (a rim all around the gap, not a tip or a crease).
-  float min_rim_coverage = 0.6f;
-  /// A hole's centre must be at least this fraction of its radius from every sample (the gap is
-  /// empty); 0 disables the test.
-  float min_empty_ratio = 0.5f;
+  /// A membrane is a hole only when its rim points cover at least this fraction of the 36
+  /// angular sectors around its centre (a rim all around the gap, not a tip or a crease).
+  /// Measured (docs/detect.md): the membranes of the complete models cover ≤ 0.39, a false one
+  /// on the Kinect frame 0.50; a sparse rim of n points fills at most n sectors, and the noisy
+  /// rocker arm's hole 3 (44 points) covers 0.56, which 0.6 missed.
+  float min_rim_coverage = 0.55f;
+  /// The same for a rim curve (no membrane: a curve has less evidence of a gap than a
+  /// membrane the fronts stopped at, and rings of 0.53 occur on the complete models).
+  float min_curve_coverage = 0.6f;
+  /// A membrane hole's boundary: its rim points plus the boundary points within this many
+  /// spacings of them. The membrane cells' nearest samples are only part of a sparse first row;
+  /// the open-fan test flags the rest of the rim a spacing or two behind. 2.5 measured better
+  /// than 1.5 (docs/detect.md: armadillo's sparse hole 3 found, punched boundary recall
+  /// 0.861 / 0.884 → 0.940 / 0.920 clean / noisy), 2.0 in between without that hole.
+  float hole_rim_grow_spacings = 2.5f;
+  /// A membrane hole's centre (the inner rim's centroid) must be at least this fraction of its
+  /// mean rim radius from every sample (the gap is empty); 0 disables the test. Measured
+  /// (docs/detect.md): true holes 0.46–0.92, the membranes rejected by it 0.20–0.38.
+  float min_empty_ratio = 0.42f;
   /// Let the fronts run through the space beyond the band (one plateau at +inf, the paper's
   /// "outer bounding space"). Off, the fronts stay in the band, so the two sides of an open
   /// sheet stay apart and a hole in it separates two fronts like a hole in a closed surface.
