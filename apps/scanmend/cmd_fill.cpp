@@ -173,6 +173,9 @@ Handler add_fill_command(CLI::App& app, Session& session) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--refine-count", o.candidates.refine_count,
                   "Best candidates refined in translation");
+  sub->add_option("--rounds", o.cover_rounds,
+                  "Fill rounds per hole: later rounds fill what earlier ones left open")
+      ->check(CLI::Range(1, 10));
   sub->add_option("--top", o.candidates.top, "Candidates kept per channel in the report")
       ->check(CLI::PositiveNumber);
   return [args, &session] { return run_fill(*args, session); };

@@ -21,12 +21,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// The new points of one hole and its report.
-struct HoleOutput {
-  std::vector<Vec3f> positions, normals, colors;
-  HoleFillReport report;
-};
-
 bool same_candidate(const Candidate& a, const Candidate& b) {
   return a.center_index == b.center_index && a.rotation == b.rotation && a.mirrored == b.mirrored;
 }
@@ -192,6 +186,7 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
   }
   rep.method = context_done ? FillMethod::Context : FillMethod::Smooth;
   lift_samples(s, h, values, context_done, harmonic_color, options, out);
+  cover_remainder(s, h, options, out);
   rep.points_added = out.positions.size();
   rep.seconds = seconds_since(t0);
   return out;

@@ -138,5 +138,19 @@ bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedP
                std::span<const Vec3f> copy_colors, const FillOptions& options, HoleFillReport& rep,
                std::vector<SampleValue>& values);
 
+/// The new points of one hole and its report.
+struct HoleOutput {
+  std::vector<Vec3f> positions, normals, colors;
+  HoleFillReport report;
+};
+
+/// Fills what the hole's first fill (`out`) left open, for up to FillOptions::cover_rounds − 1
+/// more rounds (docs/fill.md, "Covering the remainder"): the rim points and new points whose
+/// neighbours (input and new) leave an angular gap are grouped into loops, and each loop is
+/// filled smoothly in the plane normal to its own mean normal. Appends to `out` and sets its
+/// report's `rounds`, `remainder_patches` and `remainder_points`.
+void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const FillOptions& options,
+                     HoleOutput& out);
+
 }  // namespace fill_detail
 }  // namespace scanmend

@@ -87,6 +87,9 @@ nlohmann::json fill_report_to_json(const FillResult& result, const PointCloud& c
          {"uncovered_samples", h.uncovered_samples},
          {"sample_spacing", h.sample_spacing},
          {"points_added", h.points_added},
+         {"rounds", h.rounds},
+         {"remainder_patches", h.remainder_patches},
+         {"remainder_points", h.remainder_points},
          {"seconds", h.seconds}});
   return {{"points_added", result.added.size()}, {"seconds", result.seconds}, {"holes", holes}};
 }

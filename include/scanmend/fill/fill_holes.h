@@ -51,7 +51,12 @@ struct HoleFillReport {
   std::size_t copied_points = 0;      ///< copied points in the warp (band + interior)
   std::size_t uncovered_samples = 0;  ///< samples the copy did not reach (smooth surface there)
   std::size_t points_added = 0;
-  float sample_spacing = 0;  ///< rim nearest-neighbour spacing used for the new samples
+  /// Fill rounds: 1 = the hole's own height field only; each further round filled what the
+  /// previous ones left open (FillOptions::cover_rounds); 0 when nothing was added.
+  int rounds = 0;
+  std::size_t remainder_patches = 0;  ///< smooth patches of rounds ≥ 2, each in its own plane
+  std::size_t remainder_points = 0;   ///< points those patches added (part of points_added)
+  float sample_spacing = 0;           ///< rim nearest-neighbour spacing used for the new samples
   double seconds = 0;
 };
 

@@ -69,6 +69,22 @@ struct FillOptions {
   /// generalized cross-validation score, so the noise of the copied band does not enter the
   /// displacement T_hole − T_copy; false: nearly interpolating, like the hole's (docs/fill.md).
   bool cross_validate_copy_spline = true;
+  /// Rounds of filling per hole (docs/fill.md, "Covering the remainder"). Round 1 is the hole's
+  /// height field; each further round re-runs the boundary test on the hole's rim points and new
+  /// points (the new points counted as surface) and fills each loop of open points smoothly in
+  /// its own plane: the parts of a hole that turn past 90° from the rim's mean normal (over an
+  /// edge, a fold) that one height field cannot represent. 1: the first round only.
+  int cover_rounds = 3;
+  /// A point is open when its neighbours within open_test_spacings (× the rim's spacing),
+  /// projected on its tangent plane, leave an angular gap wider than open_gap_degrees.
+  float open_test_spacings = 2.5f;
+  float open_gap_degrees = 100.0f;
+  /// A remainder sample is kept only where the surface is open within this (× spacing): not
+  /// over or under surface that is already there.
+  float open_sample_spacings = 2.0f;
+  /// Open points this close (× spacing) are one loop; loops of fewer points are left.
+  float open_link_spacings = 3.0f;
+  std::size_t min_open_points = 6;
   /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
   std::size_t max_spline_points = 400;
   ProgressCallback progress;  ///< stage "fill", one step per hole
