@@ -198,17 +198,17 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
   for (const Neighbor& q : nb)
     ball.push_back(q.index);
   std::sort(ball.begin(), ball.end());
+  // The candidates of round 2: the rim points and every new point.
+  std::vector<std::size_t> test;
+  for (Index i : hole.boundary) {
+    const auto it = std::lower_bound(ball.begin(), ball.end(), i);
+    if (it != ball.end() && *it == i) test.push_back(std::size_t(it - ball.begin()));
+  }
+  for (std::size_t i = 0; i < out.positions.size(); ++i)
+    test.push_back(ball.size() + i);
+  std::sort(test.begin(), test.end());
   for (int round = 2; round <= options.cover_rounds; ++round) {
     const Pool pool = make_pool(s, ball, out);
-    // The candidates: the rim points and every new point (those of earlier rounds included).
-    std::vector<std::size_t> test;
-    for (Index i : hole.boundary) {
-      const auto it = std::lower_bound(ball.begin(), ball.end(), i);
-      if (it != ball.end() && *it == i) test.push_back(std::size_t(it - ball.begin()));
-    }
-    for (std::size_t i = pool.inputs; i < pool.pos.size(); ++i)
-      test.push_back(i);
-    std::sort(test.begin(), test.end());
     std::vector<std::size_t> open;
     for (std::size_t i : test)
       if (is_open(pool, pool.pos[i], pool.nrm[i], i, test_radius, max_gap, true, nb))
@@ -261,6 +261,11 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
       if (kept > 0) ++rep.remainder_patches;
     }
     if (added == 0) break;
+    // New points only add neighbours, so a closed point stays closed: the next round tests the
+    // points open in this one and the points this round added (pool indices are stable).
+    test = open;
+    for (std::size_t i = before; i < out.positions.size(); ++i)
+      test.push_back(ball.size() + i);
     rep.rounds = round;
     rep.remainder_points += added;
   }

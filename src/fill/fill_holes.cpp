@@ -186,7 +186,9 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
   }
   rep.method = context_done ? FillMethod::Context : FillMethod::Smooth;
   lift_samples(s, h, values, context_done, harmonic_color, options, out);
+  const auto t_remainder = Clock::now();
   cover_remainder(s, h, options, out);
+  rep.remainder_seconds = seconds_since(t_remainder);
   rep.points_added = out.positions.size();
   rep.seconds = seconds_since(t0);
   return out;

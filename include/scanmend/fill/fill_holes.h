@@ -56,6 +56,7 @@ struct HoleFillReport {
   int rounds = 0;
   std::size_t remainder_patches = 0;  ///< smooth patches of rounds ≥ 2, each in its own plane
   std::size_t remainder_points = 0;   ///< points those patches added (part of points_added)
+  double remainder_seconds = 0;       ///< time of the rounds after the first (part of seconds)
   float sample_spacing = 0;           ///< rim nearest-neighbour spacing used for the new samples
   double seconds = 0;
 };
