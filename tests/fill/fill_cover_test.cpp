@@ -3,9 +3,11 @@
 // which no single plane sees all of.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "scanmend/fill/fill_holes.h"
 #include "scanmend/spatial/kd_tree.h"
@@ -134,6 +136,54 @@ TEST(CoverRemainder, HoleAcrossAThinPlatesEdgeIsCoveredOnAllThreeFaces) {
   const Vec3f c = e.holes.holes[0].center;
   for (const Vec3f& p : all.added.positions)
     EXPECT_LT((p - c).norm(), 6.f + 2.f);
+}
+
+TEST(CoverRemainder, DeterministicWhateverTheThreadCount) {
+  // Two edge holes, filled in parallel: the rounds of each read only the input and its own
+  // points, so one thread and two give the same points in the same order.
+  EdgeHole e = edge_hole(4, 6.f);
+  Hole second = e.holes.holes[0];
+  second.id = 1;
+  second.center = Vec3f(20.f, 40.f, 2.f);  // the middle of the y = 40 edge
+  second.normal = Vec3f::UnitY();
+  second.boundary.clear();
+  PointCloud kept;
+  constexpr Index kRemoved = std::numeric_limits<Index>::max();
+  std::vector<Index> old_to_new(e.cloud.size(), kRemoved);
+  for (std::size_t i = 0; i < e.cloud.size(); ++i) {
+    if ((e.cloud.positions[i] - second.center).norm() < 6.f) continue;
+    old_to_new[i] = Index(kept.size());
+    kept.positions.push_back(e.cloud.positions[i]);
+    kept.normals.push_back(e.cloud.normals[i]);
+  }
+  std::vector<Index> first_rim;
+  for (Index i : e.holes.holes[0].boundary)
+    if (old_to_new[i] != kRemoved) first_rim.push_back(old_to_new[i]);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const float d = (kept.positions[i] - second.center).norm();
+    if (d < 7.2f) second.boundary.push_back(Index(i));
+  }
+  HoleDetectionResult holes;
+  holes.holes.push_back(e.holes.holes[0]);
+  holes.holes[0].boundary = first_rim;
+  holes.holes.push_back(second);
+  FillOptions opt;
+  opt.method = FillMethod::Smooth;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const FillResult one = fill_holes(kept, holes, opt);
+  omp_set_num_threads(2);
+  const FillResult two = fill_holes(kept, holes, opt);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(one.holes.size(), 2u);
+  EXPECT_GE(one.holes[0].rounds, 2);
+  EXPECT_GE(one.holes[1].rounds, 2);
+  ASSERT_EQ(one.added.size(), two.added.size());
+  for (std::size_t i = 0; i < one.added.size(); ++i) {
+    ASSERT_EQ(one.added.positions[i], two.added.positions[i]);
+    ASSERT_EQ(one.added.normals[i], two.added.normals[i]);
+  }
+  EXPECT_EQ(one.added_hole_id, two.added_hole_id);
 }
 
 TEST(CoverRemainder, FlatHoleNeedsOneRound) {
