@@ -99,11 +99,11 @@ std::vector<std::vector<std::size_t>> link_groups(const Pool& p, std::span<const
 }
 
 /// A smooth patch over one remaining hole (boundary = pool points `loop`), in the plane normal
-/// to the loop's mean normal: the thin-plate spline of the pool points within `reach` of the
-/// loop, sampled on a hexagonal lattice inside the outline of the loop and of `limits` (the open
-/// points of other groups beside it, which close the outline where the remaining hole meets
-/// another face). Samples on existing points, or outside the first hole's ball (`ball_center`,
-/// `ball_radius`), are dropped.
+/// to the loop's mean normal: the thin-plate spline of the input points within `reach` of the
+/// loop that face that plane, sampled on a hexagonal lattice inside the outline of the loop and of
+/// `limits` (the open points of other groups beside it, which close the outline where the remaining
+/// hole meets another face). Samples on existing points, over or under existing surface, or outside
+/// the first hole's ball (`ball_center`, `ball_radius`) are dropped. Returns the points added.
 std::size_t fill_loop(const Pool& p, std::span<const std::size_t> loop,
                       std::span<const std::size_t> limits, float a, float reach,
                       const Vec3f& ball_center, float ball_radius, float max_gap,
