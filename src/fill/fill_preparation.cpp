@@ -69,7 +69,10 @@ void build_shared(const PointCloud& input, const HoleDetectionResult& holes,
     const float l = v.norm();
     v = l > 0 ? Vec3f(v / l) : Vec3f(Vec3f::UnitZ());
   }
-  s.curvatures = estimate_principal_curvatures(s.cloud, *s.tree);
+  // From the graph rather than new tree queries: the same neighbours, so the same values.
+  s.curvatures = s.graph.k >= CurvatureOptions{}.k
+                     ? estimate_principal_curvatures(s.cloud, s.graph)
+                     : estimate_principal_curvatures(s.cloud, *s.tree);
   s.spacing = holes.spacing > 0 ? holes.spacing : estimate_spacing(*s.tree).median_kth;
   if (!(s.spacing > 0)) s.spacing = 1;
   // Patches must not contain points near any hole's rim or the border: their neighbourhoods

@@ -82,10 +82,10 @@ struct Evaluated {
 
 // The graph-connected points within `radius` of the centre point, in breadth-first order from
 // it (a fixed order: sums over them do not depend on which thread grew them).
-void grow_ball(const PointCloud& cloud, const KnnGraph& graph, RegionGrower& grower, Index center,
+void grow_ball(const PointCloud& cloud, const BallGraph& graph, RegionGrower& grower, Index center,
                float radius, std::vector<Index>& out) {
   out.clear();
-  grower.grow_ball(graph, center, cloud.positions, cloud.positions[center], radius, out);
+  grower.grow_ball(graph, center, cloud.positions[center], radius, out);
 }
 
 // The compared disc: the points of `ball` within `radius` of the frame's origin in the plane and
@@ -234,11 +234,13 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
   out.centers = centers.size();
   report(0.1);
 
+  const BallGraph balls = make_ball_graph(*ctx.graph, pos, ctx.tree->leaf_order());
+
   // A candidate patch at centre c: the graph-connected ball, its frame, the disc; rejected when
   // it holds an excluded point, is sparse (border, thin part, an undetected hole) or folds.
   auto build_patch = [&](Index c, RegionGrower& g, std::vector<Index>& ball,
                          std::vector<Index>& disc, LocalFrame& f) -> int {
-    grow_ball(cloud, *ctx.graph, g, c, grow_r, ball);
+    grow_ball(cloud, balls, g, c, grow_r, ball);
     if (ball.size() < 10) return 2;
     const Vec3f nrm = mean_normal(cloud.normals, ball);
     f = recenter_frame(fit_local_frame(pos, ball, nrm), pos[c]);
@@ -430,7 +432,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
         std::vector<Index> ball, disc;
 #pragma omp for schedule(dynamic, 1)
         for (std::ptrdiff_t a = 0; a < std::ptrdiff_t(list.size()); ++a) {
-          grow_ball(cloud, *ctx.graph, g, list[a].center_index, grow_r, ball);
+          grow_ball(cloud, balls, g, list[a].center_index, grow_r, ball);
           keep_disc(pos, list[a].frame, big_r, ball, disc);
           dense(list[a], disc, color);
         }

@@ -37,22 +37,70 @@ void RegionGrower::grow_ball(const KnnGraph& graph, Index seed, std::span<const 
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     current_ = 1;
   }
+  // The selector grows tens of thousands of these balls (docs/select.md, "Speed"): the queue is
+  // a preallocated array (each point enters it at most once) and the visit test is branch-free,
+  // because whether a neighbour is new and inside is unpredictable. The order is grow()'s: a
+  // neighbour is appended when it was unvisited and inside, and marked visited either way.
   const float r2 = radius * radius;
-  queue_.clear();
-  stamp_[seed] = current_;
-  if ((positions[seed] - center).squaredNorm() <= r2) queue_.push_back(seed);
+  // One slot more than points: the branch-free append writes one past the last queued point.
+  if (ball_queue_.size() <= stamp_.size()) ball_queue_.resize(stamp_.size() + 1);
+  Index* const queue = ball_queue_.data();
+  std::uint32_t* const stamp = stamp_.data();
+  const std::uint32_t now = current_;
+  const Vec3f* const pos = positions.data();
+  const Index* const rows = graph.indices.data();
   const std::size_t k = graph.k;
-  for (std::size_t head = 0; head < queue_.size(); ++head) {
-    const Index p = queue_[head];
-    out.push_back(p);
-    const Index* nb = graph.indices.data() + std::size_t(p) * k;
+  std::size_t tail = 0;
+  stamp[seed] = now;
+  if ((pos[seed] - center).squaredNorm() <= r2) queue[tail++] = seed;
+  for (std::size_t head = 0; head < tail; ++head) {
+    const Index* nb = rows + std::size_t(queue[head]) * k;
     for (std::size_t j = 0; j < k; ++j) {
       const Index q = nb[j];
-      if (stamp_[q] == current_) continue;
-      stamp_[q] = current_;
-      if ((positions[q] - center).squaredNorm() <= r2) queue_.push_back(q);
+      const bool fresh = stamp[q] != now;
+      stamp[q] = now;
+      const bool inside = (pos[q] - center).squaredNorm() <= r2;
+      queue[tail] = q;
+      tail += std::size_t(fresh & inside);
     }
   }
+  out.insert(out.end(), queue, queue + tail);
+}
+
+void RegionGrower::grow_ball(const BallGraph& graph, Index seed, const Vec3f& center, float radius,
+                             std::vector<Index>& out) {
+  SCANMEND_CHECK(graph.size() == stamp_.size(), "RegionGrower built for another graph");
+  if (++current_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    current_ = 1;
+  }
+  const float r2 = radius * radius;
+  if (ball_queue_.size() <= stamp_.size()) ball_queue_.resize(stamp_.size() + 1);
+  Index* const queue = ball_queue_.data();
+  std::uint32_t* const stamp = stamp_.data();
+  const std::uint32_t now = current_;
+  const Vec3f* const pos = graph.positions.data();
+  const Index* const rows = graph.rows.data();
+  const std::size_t k = graph.k;
+  std::size_t tail = 0;
+  const Index s = graph.renumbered[seed];
+  stamp[s] = now;
+  if ((pos[s] - center).squaredNorm() <= r2) queue[tail++] = s;
+  for (std::size_t head = 0; head < tail; ++head) {
+    const Index* nb = rows + std::size_t(queue[head]) * k;
+    for (std::size_t j = 0; j < k; ++j) {
+      const Index q = nb[j];
+      const bool fresh = stamp[q] != now;
+      stamp[q] = now;
+      const bool inside = (pos[q] - center).squaredNorm() <= r2;
+      queue[tail] = q;
+      tail += std::size_t(fresh & inside);
+    }
+  }
+  const std::size_t first = out.size();
+  out.resize(first + tail);
+  for (std::size_t j = 0; j < tail; ++j)
+    out[first + j] = graph.original[queue[j]];
 }
 
 }  // namespace scanmend

@@ -10,6 +10,7 @@ scanmend_add_module(select
   SOURCES
     select/local_frame.cpp
     select/region_grow.cpp
+    select/ball_graph.cpp
     select/four_sided_patch.cpp
     select/parameterize_patch.cpp
     select/patch_signature.cpp

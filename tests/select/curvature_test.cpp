@@ -168,6 +168,41 @@ TEST(PrincipalCurvatures, DeterministicAcrossThreadCounts) {
     EXPECT_EQ(a.d1[i], b.d1[i]);
 }
 
+// The graph version reads the same neighbours in the same order as the tree version, so every
+// output is equal bit for bit: on irregular sampling, with exact duplicates (ties at distance 0)
+// and points on a neighbour's normal line, for k equal to and below the graph's.
+TEST(PrincipalCurvatures, FromTheKnnGraphEqualsFromTheTree) {
+  PointCloud c = random_cylinder(3000, 1.f, 4.f, 7);
+  for (Index i = 0; i < 40; ++i) {
+    c.positions.push_back(c.positions[i * 7]);  // duplicates
+    c.normals.push_back(c.normals[i * 7]);
+  }
+  for (Index i = 0; i < 20; ++i) {  // a point straight above another along its normal
+    c.positions.push_back(c.positions[i * 11] + 0.01f * c.normals[i * 11]);
+    c.normals.push_back(c.normals[i * 11]);
+  }
+  const KdTree tree(c.positions);
+  const KnnGraph graph = build_knn_graph(tree, 16);
+  for (const std::size_t k : {std::size_t(16), std::size_t(9)})
+    for (const CurvatureEstimator e :
+         {CurvatureEstimator::EulerFit, CurvatureEstimator::VotingCoverage,
+          CurvatureEstimator::VotingUniform}) {
+      CurvatureOptions o;
+      o.k = k;
+      o.estimator = e;
+      const PrincipalCurvatures a = estimate_principal_curvatures(c, tree, o);
+      const PrincipalCurvatures b = estimate_principal_curvatures(c, graph, o);
+      EXPECT_EQ(a.k1, b.k1);
+      EXPECT_EQ(a.k2, b.k2);
+      EXPECT_EQ(a.d1, b.d1);
+      EXPECT_EQ(a.d2, b.d2);
+      EXPECT_EQ(a.degenerate, b.degenerate);
+    }
+  CurvatureOptions wide;
+  wide.k = 20;
+  EXPECT_THROW(estimate_principal_curvatures(c, graph, wide), PreconditionError);
+}
+
 TEST(PrincipalCurvatures, RejectsCloudWithoutNormals) {
   PointCloud s = test::sample_sphere(100);
   s.normals.clear();

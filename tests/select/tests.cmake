@@ -7,4 +7,5 @@ scanmend_add_test(select_test
     select/rank_candidates_test.cpp
     select/select_by_curve_test.cpp
     select/coarse_cloud_test.cpp
+    select/region_grow_test.cpp
   DEPENDS scanmend_select OpenMP::OpenMP_CXX)

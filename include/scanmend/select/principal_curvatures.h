@@ -14,6 +14,7 @@
 #include "scanmend/core/point_cloud.h"
 #include "scanmend/core/types.h"
 #include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
 
 namespace scanmend {
 
@@ -66,6 +67,13 @@ struct PrincipalCurvatures {
 /// @param[in] options  neighbourhood size, estimator and arc-length model
 /// Deterministic whatever the OpenMP thread count (each point written independently).
 PrincipalCurvatures estimate_principal_curvatures(const PointCloud& cloud, const KdTree& tree,
+                                                  const CurvatureOptions& options = {});
+
+/// The same from the cloud's kNN graph instead of kd-tree queries: identical results (a graph
+/// row is the tree's (k + 1)-query without the point itself, ties broken by index) without
+/// querying again (on the 418k-point dragon the queries were 40 % of the estimate).
+/// @param[in] graph  kNN graph of cloud.positions with graph.k ≥ options.k
+PrincipalCurvatures estimate_principal_curvatures(const PointCloud& cloud, const KnnGraph& graph,
                                                   const CurvatureOptions& options = {});
 
 }  // namespace scanmend

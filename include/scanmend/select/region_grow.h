@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scanmend/core/types.h"
+#include "scanmend/select/ball_graph.h"
 #include "scanmend/spatial/knn_graph.h"
 
 namespace scanmend {
@@ -32,10 +33,17 @@ class RegionGrower {
   void grow_ball(const KnnGraph& graph, Index seed, std::span<const Vec3f> positions,
                  const Vec3f& center, float radius, std::vector<Index>& out);
 
+  /// grow_ball() over a renumbered graph (the grower built for graph.size() points): appends the
+  /// same original indices in the same order as grow_ball() over the original graph would.
+  /// @param seed  an original index
+  void grow_ball(const BallGraph& graph, Index seed, const Vec3f& center, float radius,
+                 std::vector<Index>& out);
+
  private:
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;
   std::vector<Index> queue_;
+  std::vector<Index> ball_queue_;  ///< grow_ball's queue, #P + 1 once used
 };
 
 }  // namespace scanmend
