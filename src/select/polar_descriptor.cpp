@@ -69,15 +69,14 @@ PolarDescriptor compute_polar_descriptor(std::span<const Vec3f> positions,
   return d;
 }
 
-PolarDistance compare_polar(const PolarDescriptor& reference, const PolarDescriptor& other,
-                            int rotation, bool mirrored, const PolarCompareOptions& options) {
-  SCANMEND_CHECK(reference.rings == other.rings && reference.sectors == other.sectors,
-                 "polar descriptors of different shapes");
+PolarReference prepare_polar_reference(const PolarDescriptor& reference,
+                                       const PolarCompareOptions& options) {
+  PolarReference out;
+  out.descriptor = &reference;
+  out.options = options;
   const int ns = reference.sectors, nr = reference.rings;
-  const int shift = ((rotation % 24 + 24) % 24) * (ns / 24);
-  PolarDistance out;
-  // Pass 1: the reference's own spread sets the scales (a flat grey rim must not make every
-  // tiny difference huge, hence the floors).
+  // The reference's own spread sets the scales (a flat grey rim must not make every tiny
+  // difference huge, hence the floors).
   int ref_valid = 0;
   double hs = 0, hs2 = 0, ks = 0, ks2 = 0, cs[3] = {0, 0, 0}, cs2[3] = {0, 0, 0};
   for (int r = 0; r < nr; ++r)
@@ -95,19 +94,33 @@ PolarDistance compare_polar(const PolarDescriptor& reference, const PolarDescrip
         cs[c] += x, cs2[c] += x * x;
       }
     }
+  out.valid_cells = ref_valid;
   if (ref_valid == 0) return out;
   auto stdev = [](double s, double s2, double n) {
     return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
   };
-  const double h_scale = std::max<double>(options.height_floor, stdev(hs, hs2, ref_valid));
-  const double k_scale = std::max<double>(options.curvature_floor, stdev(ks, ks2, 2.0 * ref_valid));
+  out.height_scale = std::max<double>(options.height_floor, stdev(hs, hs2, ref_valid));
+  out.curvature_scale = std::max<double>(options.curvature_floor, stdev(ks, ks2, 2.0 * ref_valid));
   double c_var = 0;
   for (int c = 0; c < 3; ++c)
     c_var += std::pow(stdev(cs[c], cs2[c], ref_valid), 2);
-  const double c_scale = std::max<double>(options.color_floor, std::sqrt(c_var / 3));
+  out.color_scale = std::max<double>(options.color_floor, std::sqrt(c_var / 3));
+  return out;
+}
 
-  // Pass 2: residuals on the common cells. Height: the difference minus its best plane
-  // a + b x + c y (cell-centre coordinates), solved by 3 × 3 normal equations.
+PolarDistance compare_polar(const PolarReference& ref, const PolarDescriptor& other, int rotation,
+                            bool mirrored) {
+  SCANMEND_CHECK(ref.descriptor, "compare_polar: the reference is not prepared");
+  const PolarDescriptor& reference = *ref.descriptor;
+  const PolarCompareOptions& options = ref.options;
+  SCANMEND_CHECK(reference.rings == other.rings && reference.sectors == other.sectors,
+                 "polar descriptors of different shapes");
+  const int ns = reference.sectors, nr = reference.rings;
+  const int shift = ((rotation % 24 + 24) % 24) * (ns / 24);
+  PolarDistance out;
+  if (ref.valid_cells == 0) return out;
+  // Residuals on the common cells. Height: the difference minus its best plane a + b x + c y
+  // (cell-centre coordinates), solved by 3 × 3 normal equations.
   Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
   Eigen::Vector3d atb = Eigen::Vector3d::Zero();
   double dh2 = 0, dk2 = 0, dc2 = 0;
@@ -135,7 +148,7 @@ PolarDistance compare_polar(const PolarDescriptor& reference, const PolarDescrip
     }
   }
   out.overlap = overlap;
-  out.comparable = overlap > 0 && overlap >= options.min_overlap * ref_valid;
+  out.comparable = overlap > 0 && overlap >= options.min_overlap * ref.valid_cells;
   if (!out.comparable) {
     out.geometry = out.color = std::numeric_limits<float>::infinity();
     return out;
@@ -152,9 +165,17 @@ PolarDistance compare_polar(const PolarDescriptor& reference, const PolarDescrip
   const double rms_h = std::sqrt(residual2 / overlap);
   const double rms_k = std::sqrt(dk2 / (2.0 * overlap));
   const double rms_c = std::sqrt(dc2 / (3.0 * overlap));
-  out.geometry = float(rms_h / h_scale + options.curvature_weight * rms_k / k_scale);
-  out.color = float(rms_c / c_scale);
+  out.geometry =
+      float(rms_h / ref.height_scale + options.curvature_weight * rms_k / ref.curvature_scale);
+  out.color = float(rms_c / ref.color_scale);
   return out;
+}
+
+PolarDistance compare_polar(const PolarDescriptor& reference, const PolarDescriptor& other,
+                            int rotation, bool mirrored, const PolarCompareOptions& options) {
+  SCANMEND_CHECK(reference.rings == other.rings && reference.sectors == other.sectors,
+                 "polar descriptors of different shapes");
+  return compare_polar(prepare_polar_reference(reference, options), other, rotation, mirrored);
 }
 
 }  // namespace scanmend

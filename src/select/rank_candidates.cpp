@@ -204,6 +204,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
       compute_polar_descriptor(pos, ctx.k1, ctx.k2, colors, context, hf, dopt);
   PolarCompareOptions copt = options.compare;
   copt.height_floor = std::max(copt.height_floor, 0.02f * out.spacing);
+  const PolarReference hole_ref = prepare_polar_reference(hole_desc, copt);
 
   // Candidate centres: a voxel cover at cover_factor × r; in each voxel the eligible point
   // nearest the voxel's centre (ties by index), far enough from the hole.
@@ -413,7 +414,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
             compute_polar_descriptor(pos, ctx.k1, ctx.k2, colors, disc, f, dopt);
         for (int m = 0; m < (options.allow_mirror ? 2 : 1); ++m)
           for (int rot = 0; rot < kRotations; ++rot) {
-            const PolarDistance pd = compare_polar(hole_desc, d, rot, m == 1, copt);
+            const PolarDistance pd = compare_polar(hole_ref, d, rot, m == 1);
             const float v = color ? pd.color : pd.geometry;
             if (v < best) best = v, cand.rotation = rot, cand.mirrored = m == 1, cand.frame = f;
           }
@@ -439,31 +440,50 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
       }
       std::stable_sort(list.begin(), list.end(), by_distance);
       // Translation refinement of the best few: the cover is only cover_factor × r fine, so
-      // try every eligible point within one cover cell of each and keep the best centre.
+      // try every eligible point within one cover cell of each and keep the best centre. A
+      // trial's outcome depends on its centre alone, and neighbouring candidates share most of
+      // their cells, so each distinct centre is evaluated once (dragon: 35–45 % of the trials
+      // were repeats) and centres the cover already rejected are not grown again; the choices
+      // are then replayed in the original order.
       const std::size_t refine = std::min(options.refine_count, list.size());
+      std::vector<std::vector<Index>> around(refine);
+      std::vector<Index> trials;
       std::vector<Neighbor> nb;
       for (std::size_t a = 0; a < refine; ++a) {
         ctx.tree->radius(list[a].center, cell, nb);
-        std::vector<Candidate> trial(nb.size());
-        std::vector<std::uint8_t> ok(nb.size(), 0);
+        for (const Neighbor& q : nb)
+          around[a].push_back(q.index);
+        trials.insert(trials.end(), around[a].begin(), around[a].end());
+      }
+      std::sort(trials.begin(), trials.end());
+      trials.erase(std::unique(trials.begin(), trials.end()), trials.end());
+      std::vector<Candidate> trial(trials.size());
+      std::vector<std::uint8_t> ok(trials.size(), 0);
 #pragma omp parallel
-        {
-          RegionGrower g(n);
-          std::vector<Index> ball, disc;
+      {
+        RegionGrower g(n);
+        std::vector<Index> ball, disc;
 #pragma omp for schedule(dynamic, 1)
-          for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(nb.size()); ++q) {
-            const Index c = nb[q].index;
-            if (c == list[a].center_index) continue;
-            if (!ctx.excluded.empty() && ctx.excluded[c]) continue;
-            if ((pos[c] - hole.center).squaredNorm() < min_dist * min_dist) continue;
-            Candidate& t = trial[q];
-            if (build_patch(c, g, ball, disc, t.frame) != 0) continue;
-            t.center_index = c, t.center = pos[c], t.patch_points = disc.size();
-            dense(t, disc, color);
-            ok[q] = 1;
-          }
+        for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(trials.size()); ++q) {
+          const Index c = trials[q];
+          if (!ctx.excluded.empty() && ctx.excluded[c]) continue;
+          if ((pos[c] - hole.center).squaredNorm() < min_dist * min_dist) continue;
+          const auto known = std::lower_bound(centers.begin(), centers.end(), c);
+          if (known != centers.end() && *known == c && eval[known - centers.begin()].reject)
+            continue;
+          Candidate& t = trial[q];
+          if (build_patch(c, g, ball, disc, t.frame) != 0) continue;
+          t.center_index = c, t.center = pos[c], t.patch_points = disc.size();
+          dense(t, disc, color);
+          ok[q] = 1;
         }
-        for (std::size_t q = 0; q < nb.size(); ++q) {
+      }
+      for (std::size_t a = 0; a < refine; ++a) {
+        const Index own = list[a].center_index;
+        for (const Index c : around[a]) {
+          if (c == own) continue;
+          const std::size_t q =
+              std::size_t(std::lower_bound(trials.begin(), trials.end(), c) - trials.begin());
           if (!ok[q] || !(trial[q].dense_distance < list[a].dense_distance)) continue;
           const float sim = list[a].signature_similarity;
           const int srot = list[a].signature_rotation;

@@ -126,5 +126,44 @@ TEST(PolarDescriptor, TiltRemovalAbsorbsAPlaneAndMissingCellsLimitOverlap) {
   EXPECT_TRUE(std::isinf(pd.geometry));
 }
 
+// The selector prepares the hole's descriptor once (valid cells, channel scales) and compares it
+// against every alignment of every candidate: the scales are the reference's spreads, floored.
+TEST(PolarDescriptor, PreparedReferenceHoldsItsScalesAndFloors) {
+  PolarDescriptorOptions o;
+  o.rings = 4, o.inner_radius = 0.9f, o.outer_radius = 3.9f;
+  const LocalFrame f;
+  PolarScene a = polar_scene(0, false);
+  for (Vec3f& p : a.pos)
+    p.z() = 0.2f * p.x();  // heights spread over the cells
+  const PolarDescriptor da = compute_polar_descriptor(a.pos, {}, {}, a.col, a.idx, f, o);
+  const PolarReference ref = prepare_polar_reference(da);
+  EXPECT_EQ(ref.descriptor, &da);
+  EXPECT_EQ(ref.valid_cells, 4 * 24);
+  double s = 0, s2 = 0;
+  for (int r = 0; r < 4; ++r)
+    for (int q = 0; q < 24; ++q)
+      s += da.at(r, q, kHeight), s2 += double(da.at(r, q, kHeight)) * da.at(r, q, kHeight);
+  EXPECT_NEAR(ref.height_scale, std::sqrt(s2 / 96 - (s / 96) * (s / 96)), 1e-9);
+  EXPECT_EQ(ref.curvature_scale, double(PolarCompareOptions{}.curvature_floor));  // no κ given
+  PolarCompareOptions high;
+  high.height_floor = 100.f;
+  EXPECT_EQ(prepare_polar_reference(da, high).height_scale, 100.0);
+  // Prepared and plain comparisons agree at every alignment.
+  const PolarScene b = polar_scene(30, true);
+  const PolarDescriptor db = compute_polar_descriptor(b.pos, {}, {}, b.col, b.idx, f, o);
+  for (int m = 0; m < 2; ++m)
+    for (int r = 0; r < 24; ++r) {
+      const PolarDistance x = compare_polar(ref, db, r, m == 1);
+      const PolarDistance y = compare_polar(da, db, r, m == 1);
+      EXPECT_EQ(x.geometry, y.geometry);
+      EXPECT_EQ(x.color, y.color);
+      EXPECT_EQ(x.overlap, y.overlap);
+    }
+  // An empty reference compares as nothing.
+  PolarDescriptor empty = da;
+  std::fill(empty.weight.begin(), empty.weight.end(), 0.f);
+  EXPECT_FALSE(compare_polar(prepare_polar_reference(empty), db, 0, false).comparable);
+}
+
 }  // namespace
 }  // namespace scanmend

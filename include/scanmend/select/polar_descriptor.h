@@ -78,4 +78,23 @@ struct PolarDistance {
 PolarDistance compare_polar(const PolarDescriptor& reference, const PolarDescriptor& other,
                             int rotation, bool mirrored, const PolarCompareOptions& options = {});
 
+/// A reference descriptor with what compare_polar derives from it alone (its valid cells and
+/// channel scales), computed once: the selector compares one hole against thousands of
+/// alignments of hundreds of candidates.
+struct PolarReference {
+  const PolarDescriptor* descriptor = nullptr;  ///< must outlive this
+  PolarCompareOptions options;
+  int valid_cells = 0;
+  double height_scale = 1, curvature_scale = 1, color_scale = 1;
+};
+
+/// Prepares `reference` (kept by pointer) for repeated comparisons under `options`.
+PolarReference prepare_polar_reference(const PolarDescriptor& reference,
+                                       const PolarCompareOptions& options = {});
+
+/// compare_polar(*reference.descriptor, other, rotation, mirrored, reference.options), with the
+/// same arithmetic: equal results bit for bit.
+PolarDistance compare_polar(const PolarReference& reference, const PolarDescriptor& other,
+                            int rotation, bool mirrored);
+
 }  // namespace scanmend
