@@ -54,7 +54,7 @@ void run(benchmark::State& state, bool shuffled, bool renumbered) {
     for (Index c = 0; c < s.cloud.size(); c += 40) {
       ball.clear();
       if (renumbered) {
-        grower.grow_ball(s.balls, c, s.cloud.positions[c], s.radius, ball);
+        grower.grow_ball(s.balls, s.balls.renumbered[c], s.cloud.positions[c], s.radius, ball);
       } else {
         grower.grow_ball(s.graph, c, s.cloud.positions, s.cloud.positions[c], s.radius, ball);
       }

@@ -80,24 +80,69 @@ struct Evaluated {
   RotatedStats stats;
 };
 
-// The graph-connected points within `radius` of the centre point, in breadth-first order from
-// it (a fixed order: sums over them do not depend on which thread grew them).
-void grow_ball(const PointCloud& cloud, const BallGraph& graph, RegionGrower& grower, Index center,
+// The cloud as the candidate patches read it, renumbered in the kd-tree's leaf order so that a
+// patch's points lie nearly contiguous in memory (the patches of one ranking visit ~70 M points
+// on the dragon; in the scan's own order each visit was a cache miss). The same points are
+// visited in the same order and summed in it, so every figure is the original's; indices
+// outside the patches (centres) stay the cloud's.
+struct PatchCloud {
+  BallGraph graph;  // graph.positions, renumbered
+  std::vector<Vec3f> normals, colors;
+  std::vector<float> k1, k2;
+  std::vector<std::uint8_t> excluded;
+
+  std::span<const Vec3f> positions() const { return graph.positions; }
+};
+
+PatchCloud make_patch_cloud(const PointCloud& cloud, const SelectContext& ctx) {
+  PatchCloud p;
+  p.graph = make_ball_graph(*ctx.graph, cloud.positions, ctx.tree->leaf_order());
+  const std::vector<Index>& from = p.graph.original;
+  auto gather = [&](auto src, auto& dst) {
+    if (src.empty()) return;
+    dst.resize(from.size());
+    for (std::size_t j = 0; j < from.size(); ++j)
+      dst[j] = src[from[j]];
+  };
+  gather(std::span<const Vec3f>(cloud.normals), p.normals);
+  gather(std::span<const Vec3f>(cloud.colors), p.colors);
+  gather(ctx.k1, p.k1);
+  gather(ctx.k2, p.k2);
+  gather(ctx.excluded, p.excluded);
+  return p;
+}
+
+// One thread's buffers for building candidate patches.
+struct PatchScratch {
+  explicit PatchScratch(std::size_t n) : grower(n) {}
+  RegionGrower grower;
+  std::vector<Index> ball, disc, annulus;
+  std::vector<Eigen::Vector2f> xy;  // the disc's in-plane coordinates
+};
+
+// The graph-connected points within `radius` of the centre point (a cloud index), in
+// breadth-first order from it (a fixed order: sums over them do not depend on which thread grew
+// them), as PatchCloud indices.
+void grow_ball(const PatchCloud& pc, const PointCloud& cloud, RegionGrower& grower, Index center,
                float radius, std::vector<Index>& out) {
   out.clear();
-  grower.grow_ball(graph, center, cloud.positions[center], radius, out);
+  grower.grow_ball(pc.graph, pc.graph.renumbered[center], cloud.positions[center], radius, out);
 }
 
 // The compared disc: the points of `ball` within `radius` of the frame's origin in the plane and
 // within `radius` of it in height (a cylinder, so that relief does not thin the outer rings as a
-// 3-D ball would).
+// 3-D ball would). `xy`, when given, receives the kept points' in-plane coordinates.
 void keep_disc(std::span<const Vec3f> pos, const LocalFrame& f, float radius,
-               std::span<const Index> ball, std::vector<Index>& out) {
+               std::span<const Index> ball, std::vector<Index>& out,
+               std::vector<Eigen::Vector2f>* xy = nullptr) {
   out.clear();
+  if (xy) xy->clear();
   for (Index i : ball) {
     const Vec3f l = f.to_local(pos[i]);
-    if (l.x() * l.x() + l.y() * l.y() <= radius * radius && std::abs(l.z()) <= radius)
+    if (l.x() * l.x() + l.y() * l.y() <= radius * radius && std::abs(l.z()) <= radius) {
       out.push_back(i);
+      if (xy) xy->emplace_back(l.x(), l.y());
+    }
   }
 }
 
@@ -235,31 +280,32 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
   out.centers = centers.size();
   report(0.1);
 
-  const BallGraph balls = make_ball_graph(*ctx.graph, pos, ctx.tree->leaf_order());
+  const PatchCloud pc = make_patch_cloud(cloud, ctx);
+  const std::span<const Vec3f> ppos = pc.positions();
 
   // A candidate patch at centre c: the graph-connected ball, its frame, the disc; rejected when
   // it holds an excluded point, is sparse (border, thin part, an undetected hole) or folds.
-  auto build_patch = [&](Index c, RegionGrower& g, std::vector<Index>& ball,
-                         std::vector<Index>& disc, LocalFrame& f) -> int {
-    grow_ball(cloud, balls, g, c, grow_r, ball);
+  // Ball and disc are PatchCloud indices.
+  auto build_patch = [&](Index c, PatchScratch& sc, LocalFrame& f) -> int {
+    std::vector<Index>&ball = sc.ball, &disc = sc.disc, &annulus = sc.annulus;
+    std::vector<Eigen::Vector2f>& xy = sc.xy;
+    grow_ball(pc, cloud, sc.grower, c, grow_r, ball);
     if (ball.size() < 10) return 2;
-    const Vec3f nrm = mean_normal(cloud.normals, ball);
-    f = recenter_frame(fit_local_frame(pos, ball, nrm), pos[c]);
-    keep_disc(pos, f, big_r, ball, disc);
-    if (!ctx.excluded.empty())
+    const Vec3f nrm = mean_normal(pc.normals, ball);
+    f = recenter_frame(fit_local_frame(ppos, ball, nrm), pos[c]);
+    keep_disc(ppos, f, big_r, ball, disc, &xy);
+    if (!pc.excluded.empty())
       for (Index i : disc)
-        if (ctx.excluded[i]) return 1;
+        if (pc.excluded[i]) return 1;
     if (double(disc.size()) < options.min_fill_fraction * expected || disc.size() < 10) return 2;
     // Refit on the annulus outside the hole-sized disc, like the hole's frame.
-    std::vector<Index> annulus;
-    for (Index i : disc) {
-      const Vec3f l = f.to_local(pos[i]);
-      if (std::hypot(l.x(), l.y()) > min_profile) annulus.push_back(i);
-    }
-    if (annulus.size() >= 10) f = recenter_frame(fit_local_frame(pos, annulus, nrm), pos[c]);
+    annulus.clear();
+    for (std::size_t j = 0; j < disc.size(); ++j)
+      if (std::hypot(xy[j].x(), xy[j].y()) > min_profile) annulus.push_back(disc[j]);
+    if (annulus.size() >= 10) f = recenter_frame(fit_local_frame(ppos, annulus, nrm), pos[c]);
     float min_dot = 1;
     for (Index i : disc)
-      min_dot = std::min(min_dot, cloud.normals[i].dot(f.w));
+      min_dot = std::min(min_dot, pc.normals[i].dot(f.w));
     if (f.rms_height / big_r > options.max_relative_rms_height || min_dot < options.min_normal_dot)
       return 3;
     return 0;
@@ -269,8 +315,8 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
   std::vector<Evaluated> eval(centers.size());
 #pragma omp parallel
   {
-    RegionGrower g(n);
-    std::vector<Index> ball, disc;
+    PatchScratch sc(n);
+    const std::vector<Index>& disc = sc.disc;
     std::array<std::vector<SectorItem>, kRotations> by_sector;
     std::vector<double> psum;
     std::vector<float> pmax, pmin;
@@ -278,7 +324,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
     for (std::ptrdiff_t ci = 0; ci < std::ptrdiff_t(centers.size()); ++ci) {
       Evaluated& e = eval[ci];
       LocalFrame f;
-      e.reject = build_patch(centers[ci], g, ball, disc, f);
+      e.reject = build_patch(centers[ci], sc, f);
       e.points = disc.size();
       if (e.reject) continue;
       e.frame = f;
@@ -294,11 +340,12 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
       for (auto& sec : by_sector)
         sec.clear();
       for (Index i : disc) {
-        const Vec3f l = f.to_local(pos[i]);
+        const Vec3f l = f.to_local(ppos[i]);
         SectorItem item;
         item.rho = std::hypot(l.x(), l.y());
-        item.v = {ctx.k1.empty() ? 0.f : ctx.k1[i], ctx.k2.empty() ? 0.f : ctx.k2[i], 0, 0, 0};
-        if (has_color) item.v[2] = colors[i][0], item.v[3] = colors[i][1], item.v[4] = colors[i][2];
+        item.v = {pc.k1.empty() ? 0.f : pc.k1[i], pc.k2.empty() ? 0.f : pc.k2[i], 0, 0, 0};
+        if (has_color)
+          item.v[2] = pc.colors[i][0], item.v[3] = pc.colors[i][1], item.v[4] = pc.colors[i][2];
         by_sector[sector_of(l.x(), l.y())].push_back(item);
       }
       for (int sec = 0; sec < kRotations; ++sec) {
@@ -411,7 +458,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
         f.u = (std::cos(t) * base.u + std::sin(t) * base.v).normalized();
         f.v = base.w.cross(f.u).normalized();
         const PolarDescriptor d =
-            compute_polar_descriptor(pos, ctx.k1, ctx.k2, colors, disc, f, dopt);
+            compute_polar_descriptor(ppos, pc.k1, pc.k2, pc.colors, disc, f, dopt);
         for (int m = 0; m < (options.allow_mirror ? 2 : 1); ++m)
           for (int rot = 0; rot < kRotations; ++rot) {
             const PolarDistance pd = compare_polar(hole_ref, d, rot, m == 1);
@@ -429,13 +476,12 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
       if (list.size() > options.rerank_count) list.resize(options.rerank_count);
 #pragma omp parallel
       {
-        RegionGrower g(n);
-        std::vector<Index> ball, disc;
+        PatchScratch sc(n);
 #pragma omp for schedule(dynamic, 1)
         for (std::ptrdiff_t a = 0; a < std::ptrdiff_t(list.size()); ++a) {
-          grow_ball(cloud, balls, g, list[a].center_index, grow_r, ball);
-          keep_disc(pos, list[a].frame, big_r, ball, disc);
-          dense(list[a], disc, color);
+          grow_ball(pc, cloud, sc.grower, list[a].center_index, grow_r, sc.ball);
+          keep_disc(ppos, list[a].frame, big_r, sc.ball, sc.disc);
+          dense(list[a], sc.disc, color);
         }
       }
       std::stable_sort(list.begin(), list.end(), by_distance);
@@ -461,8 +507,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
       std::vector<std::uint8_t> ok(trials.size(), 0);
 #pragma omp parallel
       {
-        RegionGrower g(n);
-        std::vector<Index> ball, disc;
+        PatchScratch sc(n);
 #pragma omp for schedule(dynamic, 1)
         for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(trials.size()); ++q) {
           const Index c = trials[q];
@@ -472,9 +517,9 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
           if (known != centers.end() && *known == c && eval[known - centers.begin()].reject)
             continue;
           Candidate& t = trial[q];
-          if (build_patch(c, g, ball, disc, t.frame) != 0) continue;
-          t.center_index = c, t.center = pos[c], t.patch_points = disc.size();
-          dense(t, disc, color);
+          if (build_patch(c, sc, t.frame) != 0) continue;
+          t.center_index = c, t.center = pos[c], t.patch_points = sc.disc.size();
+          dense(t, sc.disc, color);
           ok[q] = 1;
         }
       }

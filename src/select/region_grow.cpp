@@ -83,9 +83,8 @@ void RegionGrower::grow_ball(const BallGraph& graph, Index seed, const Vec3f& ce
   const Index* const rows = graph.rows.data();
   const std::size_t k = graph.k;
   std::size_t tail = 0;
-  const Index s = graph.renumbered[seed];
-  stamp[s] = now;
-  if ((pos[s] - center).squaredNorm() <= r2) queue[tail++] = s;
+  stamp[seed] = now;
+  if ((pos[seed] - center).squaredNorm() <= r2) queue[tail++] = seed;
   for (std::size_t head = 0; head < tail; ++head) {
     const Index* nb = rows + std::size_t(queue[head]) * k;
     for (std::size_t j = 0; j < k; ++j) {
@@ -97,10 +96,7 @@ void RegionGrower::grow_ball(const BallGraph& graph, Index seed, const Vec3f& ce
       tail += std::size_t(fresh & inside);
     }
   }
-  const std::size_t first = out.size();
-  out.resize(first + tail);
-  for (std::size_t j = 0; j < tail; ++j)
-    out[first + j] = graph.original[queue[j]];
+  out.insert(out.end(), queue, queue + tail);
 }
 
 }  // namespace scanmend

@@ -67,8 +67,13 @@ TEST(RegionGrow, RenumberedGraphGrowsTheSamePointsInTheSameOrder) {
       const Vec3f center = c.positions[seed] + Vec3f(0.02f, -0.01f, 0.f);
       std::vector<Index> plain = {7}, fast = {7};  // appended to, not replaced
       a.grow_ball(graph, seed, c.positions, center, r, plain);
-      b.grow_ball(renumbered, seed, center, r, fast);
+      b.grow_ball(renumbered, renumbered.renumbered[seed], center, r, fast);
+      ASSERT_EQ(fast.size(), plain.size());
+      for (std::size_t j = 1; j < fast.size(); ++j)
+        fast[j] = renumbered.original[fast[j]];
       ASSERT_EQ(plain, fast) << "seed " << seed << " radius " << r;
+      for (std::size_t j = 1; j < fast.size(); ++j)
+        ASSERT_EQ(renumbered.positions[renumbered.renumbered[fast[j]]], c.positions[fast[j]]);
       total += plain.size();
       // Interleaved grow() calls share the grower's marks.
       if (seed % 2 == 0) {

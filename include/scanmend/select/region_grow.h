@@ -33,9 +33,10 @@ class RegionGrower {
   void grow_ball(const KnnGraph& graph, Index seed, std::span<const Vec3f> positions,
                  const Vec3f& center, float radius, std::vector<Index>& out);
 
-  /// grow_ball() over a renumbered graph (the grower built for graph.size() points): appends the
-  /// same original indices in the same order as grow_ball() over the original graph would.
-  /// @param seed  an original index
+  /// grow_ball() over a renumbered graph (the grower built for graph.size() points), in its
+  /// numbering: mapped through graph.original, the appended points and their order are those
+  /// grow_ball() over the original graph appends.
+  /// @param seed  a renumbered index (graph.renumbered[original seed])
   void grow_ball(const BallGraph& graph, Index seed, const Vec3f& center, float radius,
                  std::vector<Index>& out);
 
