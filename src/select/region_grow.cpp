@@ -86,6 +86,11 @@ void RegionGrower::grow_ball(const BallGraph& graph, Index seed, const Vec3f& ce
   stamp[seed] = now;
   if ((pos[seed] - center).squaredNorm() <= r2) queue[tail++] = seed;
   for (std::size_t head = 0; head < tail; ++head) {
+    // The row of a point a few places ahead in the queue: its load is what the loop waits for.
+    // The row of a point a few places ahead in the queue: its load is what the loop waits for
+    // (measured on the dragon's rankings: 8 % less CPU; also prefetching that row's neighbours'
+    // positions and marks was slower).
+    if (head + 6 < tail) __builtin_prefetch(rows + std::size_t(queue[head + 6]) * k);
     const Index* nb = rows + std::size_t(queue[head]) * k;
     for (std::size_t j = 0; j < k; ++j) {
       const Index q = nb[j];

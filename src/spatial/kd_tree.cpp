@@ -1,7 +1,9 @@
 #include "scanmend/spatial/kd_tree.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <nanoflann.hpp>
@@ -32,6 +34,15 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<fl
 // the thread count. worstDist() is nudged one ulp up once full, so that nanoflann still offers
 // points (and visits cells) tied with the current k-th distance.
 class TieBreakingKnnResult {
+  // std::nextafter(d, max) for the squared distances (finite, ≥ 0), without the libm call that
+  // nanoflann's inner loop made for every candidate point: the next float up is the next bit
+  // pattern up.
+  static float next_up(float d) {
+    if (!(d < std::numeric_limits<float>::max()))
+      return std::isnan(d) ? d : std::numeric_limits<float>::max();
+    return std::bit_cast<float>(std::bit_cast<std::uint32_t>(d) + 1u);
+  }
+
  public:
   TieBreakingKnnResult(std::size_t capacity, Index* indices, float* dists)
       : capacity_(capacity), indices_(indices), dists_(dists) {}
@@ -39,8 +50,7 @@ class TieBreakingKnnResult {
   std::size_t size() const { return count_; }
   bool full() const { return count_ == capacity_; }
   float worstDist() const {
-    return full() ? std::nextafter(dists_[capacity_ - 1], std::numeric_limits<float>::max())
-                  : std::numeric_limits<float>::max();
+    return full() ? next_up(dists_[capacity_ - 1]) : std::numeric_limits<float>::max();
   }
   bool addPoint(float dist, Index index) {
     if (full() && !precedes(dist, index, dists_[capacity_ - 1], indices_[capacity_ - 1]))
