@@ -9,13 +9,11 @@
 
 namespace scanmend {
 
-LocalFrame fit_local_frame(std::span<const Vec3f> positions, std::span<const Index> indices,
-                           const Vec3f& up) {
-  SCANMEND_CHECK(indices.size() >= 3, "fit_local_frame needs at least 3 points");
-  Vec3d mean = Vec3d::Zero();
-  for (Index i : indices)
-    mean += positions[i].cast<double>();
-  mean /= double(indices.size());
+namespace {
+
+// The PCA frame from the centre of mass `mean` (already summed over `indices`).
+LocalFrame fit_around(std::span<const Vec3f> positions, std::span<const Index> indices,
+                      const Vec3d& mean, const Vec3f& up) {
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (Index i : indices) {
     const Vec3d d = positions[i].cast<double>() - mean;
@@ -41,6 +39,33 @@ LocalFrame fit_local_frame(std::span<const Vec3f> positions, std::span<const Ind
   f.rms_height = float(std::sqrt(std::max(0.0, eig.eigenvalues()[0])));
   f.count = indices.size();
   return f;
+}
+
+}  // namespace
+
+LocalFrame fit_local_frame(std::span<const Vec3f> positions, std::span<const Index> indices,
+                           const Vec3f& up) {
+  SCANMEND_CHECK(indices.size() >= 3, "fit_local_frame needs at least 3 points");
+  Vec3d mean = Vec3d::Zero();
+  for (Index i : indices)
+    mean += positions[i].cast<double>();
+  mean /= double(indices.size());
+  return fit_around(positions, indices, mean, up);
+}
+
+LocalFrame fit_local_frame(std::span<const Vec3f> positions, std::span<const Vec3f> normals,
+                           std::span<const Index> indices, Vec3f& mean_normal_out) {
+  SCANMEND_CHECK(indices.size() >= 3, "fit_local_frame needs at least 3 points");
+  SCANMEND_CHECK(normals.size() == positions.size(), "fit_local_frame: one normal per point");
+  // The sums of mean_normal() and of the centre of mass, in one pass: each in its own order.
+  Vec3d mean = Vec3d::Zero(), s = Vec3d::Zero();
+  for (Index i : indices) {
+    mean += positions[i].cast<double>();
+    s += normals[i].cast<double>();
+  }
+  mean /= double(indices.size());
+  mean_normal_out = Vec3f((s / double(indices.size())).cast<float>());
+  return fit_around(positions, indices, mean, mean_normal_out);
 }
 
 LocalFrame recenter_frame(const LocalFrame& frame, const Vec3f& point) {

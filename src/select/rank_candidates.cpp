@@ -291,8 +291,8 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
     std::vector<Eigen::Vector2f>& xy = sc.xy;
     grow_ball(pc, cloud, sc.grower, c, grow_r, ball);
     if (ball.size() < 10) return 2;
-    const Vec3f nrm = mean_normal(pc.normals, ball);
-    f = recenter_frame(fit_local_frame(ppos, ball, nrm), pos[c]);
+    Vec3f nrm;
+    f = recenter_frame(fit_local_frame(ppos, pc.normals, ball, nrm), pos[c]);
     keep_disc(ppos, f, big_r, ball, disc, &xy);
     if (!pc.excluded.empty())
       for (Index i : disc)

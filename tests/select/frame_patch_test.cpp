@@ -41,6 +41,33 @@ TEST(LocalFrame, TiltedPlaneGivesItsNormalAndZeroResidual) {
   EXPECT_LT((g.origin - Vec3f(1, 2, 3)).norm(), 1e-5f);
 }
 
+// The selector's one-pass fit (frame oriented by the patch's mean normal) equals mean_normal
+// followed by fit_local_frame bit for bit, also when the normals disagree with the plane.
+TEST(LocalFrame, OnePassFitWithTheMeanNormalEqualsTwoPasses) {
+  const PointCloud t = test::sample_torus(40, 20, 1.f, 0.35f);
+  std::vector<Index> patch;
+  for (Index i = 0; i < t.size(); i += 3)
+    if (t.positions[i].x() > 0.4f) patch.push_back(i);
+  std::vector<Vec3f> flipped = t.normals;
+  for (std::size_t i = 0; i < flipped.size(); i += 2)
+    flipped[i] = -flipped[i];
+  const std::vector<Vec3f>* sets[] = {&t.normals, &flipped};
+  for (const std::vector<Vec3f>* normals : sets) {
+    const Vec3f up = mean_normal(*normals, patch);
+    const LocalFrame a = fit_local_frame(t.positions, patch, up);
+    Vec3f got;
+    const LocalFrame b = fit_local_frame(t.positions, *normals, patch, got);
+    EXPECT_EQ(got, up);
+    EXPECT_EQ(a.origin, b.origin);
+    EXPECT_EQ(a.u, b.u);
+    EXPECT_EQ(a.v, b.v);
+    EXPECT_EQ(a.w, b.w);
+    EXPECT_EQ(a.eigenvalues, b.eigenvalues);
+    EXPECT_EQ(a.rms_height, b.rms_height);
+    EXPECT_EQ(a.count, b.count);
+  }
+}
+
 TEST(FourSidedPatch, SquareOnAPlaneAndItDoesNotJumpSheets) {
   // Two parallel sheets 0.3 apart, spacing 0.1: a ball of radius L = 0.5 would take both.
   PointCloud c = test::sample_height_field(31, 31, 0.1f, [](float, float) { return 0.f; });

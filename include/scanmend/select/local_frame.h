@@ -35,6 +35,13 @@ struct LocalFrame {
 LocalFrame fit_local_frame(std::span<const Vec3f> positions, std::span<const Index> indices,
                            const Vec3f& up = Vec3f::Zero());
 
+/// fit_local_frame(positions, indices, mean_normal(normals, indices)) in one pass over the
+/// points, with the mean normal returned in `mean_normal_out`: equal results bit for bit (the
+/// selector fits tens of thousands of patches per hole).
+/// @param[in] normals  #P normals
+LocalFrame fit_local_frame(std::span<const Vec3f> positions, std::span<const Vec3f> normals,
+                           std::span<const Index> indices, Vec3f& mean_normal_out);
+
 /// The same plane with its origin moved to the projection of `point` onto it (rms_height is
 /// unchanged: it measures the fit, not the origin).
 LocalFrame recenter_frame(const LocalFrame& frame, const Vec3f& point);
