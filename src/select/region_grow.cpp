@@ -33,6 +33,17 @@ void RegionGrower::grow(const KnnGraph& graph, std::span<const Index> seeds,
 void RegionGrower::grow_ball(const KnnGraph& graph, Index seed, std::span<const Vec3f> positions,
                              const Vec3f& center, float radius, std::vector<Index>& out) {
   SCANMEND_CHECK(graph.size() == stamp_.size(), "RegionGrower built for another graph");
+  grow_ball_rows(positions.data(), graph.indices.data(), graph.k, seed, center, radius, out);
+}
+
+void RegionGrower::grow_ball(const BallGraph& graph, Index seed, const Vec3f& center, float radius,
+                             std::vector<Index>& out) {
+  SCANMEND_CHECK(graph.size() == stamp_.size(), "RegionGrower built for another graph");
+  grow_ball_rows(graph.positions.data(), graph.rows.data(), graph.k, seed, center, radius, out);
+}
+
+void RegionGrower::grow_ball_rows(const Vec3f* pos, const Index* rows, std::size_t k, Index seed,
+                                  const Vec3f& center, float radius, std::vector<Index>& out) {
   if (++current_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     current_ = 1;
@@ -47,46 +58,10 @@ void RegionGrower::grow_ball(const KnnGraph& graph, Index seed, std::span<const 
   Index* const queue = ball_queue_.data();
   std::uint32_t* const stamp = stamp_.data();
   const std::uint32_t now = current_;
-  const Vec3f* const pos = positions.data();
-  const Index* const rows = graph.indices.data();
-  const std::size_t k = graph.k;
   std::size_t tail = 0;
   stamp[seed] = now;
   if ((pos[seed] - center).squaredNorm() <= r2) queue[tail++] = seed;
   for (std::size_t head = 0; head < tail; ++head) {
-    const Index* nb = rows + std::size_t(queue[head]) * k;
-    for (std::size_t j = 0; j < k; ++j) {
-      const Index q = nb[j];
-      const bool fresh = stamp[q] != now;
-      stamp[q] = now;
-      const bool inside = (pos[q] - center).squaredNorm() <= r2;
-      queue[tail] = q;
-      tail += std::size_t(fresh & inside);
-    }
-  }
-  out.insert(out.end(), queue, queue + tail);
-}
-
-void RegionGrower::grow_ball(const BallGraph& graph, Index seed, const Vec3f& center, float radius,
-                             std::vector<Index>& out) {
-  SCANMEND_CHECK(graph.size() == stamp_.size(), "RegionGrower built for another graph");
-  if (++current_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
-    current_ = 1;
-  }
-  const float r2 = radius * radius;
-  if (ball_queue_.size() <= stamp_.size()) ball_queue_.resize(stamp_.size() + 1);
-  Index* const queue = ball_queue_.data();
-  std::uint32_t* const stamp = stamp_.data();
-  const std::uint32_t now = current_;
-  const Vec3f* const pos = graph.positions.data();
-  const Index* const rows = graph.rows.data();
-  const std::size_t k = graph.k;
-  std::size_t tail = 0;
-  stamp[seed] = now;
-  if ((pos[seed] - center).squaredNorm() <= r2) queue[tail++] = seed;
-  for (std::size_t head = 0; head < tail; ++head) {
-    // The row of a point a few places ahead in the queue: its load is what the loop waits for.
     // The row of a point a few places ahead in the queue: its load is what the loop waits for
     // (measured on the dragon's rankings: 8 % less CPU; also prefetching that row's neighbours'
     // positions and marks was slower).

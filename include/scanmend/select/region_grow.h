@@ -41,6 +41,10 @@ class RegionGrower {
                  std::vector<Index>& out);
 
  private:
+  /// The ball growth over `k` neighbour indices per point (`rows`) and their positions.
+  void grow_ball_rows(const Vec3f* positions, const Index* rows, std::size_t k, Index seed,
+                      const Vec3f& center, float radius, std::vector<Index>& out);
+
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;
   std::vector<Index> queue_;
