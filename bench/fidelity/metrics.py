@@ -149,6 +149,15 @@ class FillContext:
             if len(rim) >= 3:
                 r["seam_pos"] = float(_plane_step(in_xyz[rim], in_xyz, self.in_kd,
                                                   skip_self=True).mean() / self.s)
+            # The same measure as the fill's seam, taken on the removed true points (as scanned,
+            # with the case's noise) within 2 s of an input point: what a perfect fill scores.
+            # New points up to 2 s inside the rim see a one-sided neighbourhood, farther away
+            # than a rim point's own neighbours, so curvature alone makes their step larger
+            # than the input rim's.
+            near = self.in_kd.query(self.rem_noisy[sel])[0] <= 2 * self.s
+            if near.any():
+                r["seam_truth"] = float(_plane_step(self.rem_noisy[sel][near], in_xyz,
+                                                    self.in_kd).mean() / self.s)
                 if in_rgb is not None:
                     r["seam_col"] = float(_colour_step(in_rgb[rim], in_xyz[rim], in_rgb,
                                                        self.in_kd, skip_self=True).mean())
@@ -202,6 +211,9 @@ def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
                 refv = (ref["seam_pos"] if ref is not None else
                         np.mean([ctx.ref[k].get("seam_pos", np.nan) for k in ctx.ref]))
                 r["seam_pos_ref"] = float(refv)
+                truthv = (ref.get("seam_truth") if ref is not None else
+                          np.nanmean([ctx.ref[k].get("seam_truth", np.nan) for k in ctx.ref]))
+                r["seam_pos_truth"] = None if truthv is None else float(truthv)
         if new_rgb is not None and ctx.rem_rgb is not None and len(rem):
             _, j = cKDTree(rem).query(q)
             r["color_de"] = float(delta_e76(new_rgb[sel_new], ctx.rem_rgb[sel_rem][j]).mean())
