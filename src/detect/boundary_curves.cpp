@@ -8,31 +8,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "scanmend/core/disjoint_sets.h"
 #include "scanmend/core/error.h"
 #include "scanmend/spatial/kd_tree.h"
 
 namespace scanmend {
-namespace {
-
-struct UnionFind {
-  std::vector<Index> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  Index find(Index i) {
-    while (parent[i] != i)
-      i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  bool unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;  // the smaller index stays the root: deterministic
-    return true;
-  }
-};
-
-}  // namespace
 
 std::vector<std::vector<Index>> separate_boundary_curves(std::span<const Vec3f> points,
                                                          std::span<const Index> indices, float r) {
@@ -54,7 +34,7 @@ std::vector<std::vector<Index>> separate_boundary_curves(std::span<const Vec3f> 
     sub[j] = points[indices[j]];
   }
   const KdTree tree(sub);
-  UnionFind uf(m);
+  DisjointSets uf(m);
   std::vector<Neighbor> found;
   const float max_link =
       link_radius.empty() ? r

@@ -12,6 +12,7 @@
 #include "outliers.h"
 #include "rim_curves.h"
 #include "rim_geometry.h"
+#include "scanmend/core/disjoint_sets.h"
 #include "scanmend/core/error.h"
 #include "scanmend/detect/boundary_curves.h"
 #include "scanmend/detect/open_fan.h"
@@ -32,7 +33,6 @@ using detail::PlaneFit;
 using detail::rim_curve_evidence;
 using detail::RimCurveEvidence;
 using detail::SparseGrid;
-using detail::UnionFind;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
@@ -281,7 +281,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     else
       ++diag.rejected_membranes;
   }
-  UnionFind groups(membranes.size());
+  DisjointSets groups(membranes.size());
   {
     std::vector<std::int32_t> owner(n, -1);
     for (const std::size_t i : candidates)

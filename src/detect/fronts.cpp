@@ -18,7 +18,7 @@ Fronts grow_fronts(const SparseGrid& grid, const std::vector<char>& membrane,
   const float h = grid.h;
   Fronts out;
   std::vector<char>& reached = out.reached;
-  UnionFind uf(std::size_t(nodes.outside()) + 1);
+  DisjointSets uf(std::size_t(nodes.outside()) + 1);
   reached.assign(cells, 0);
   // Far space: unstored blocks, cells beyond the band, and the outside are one plateau at +inf.
   if (options.connect_far_space) {

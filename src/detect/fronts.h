@@ -5,31 +5,14 @@
 // and at the membranes.
 
 #include <cstdint>
-#include <numeric>
 #include <span>
 #include <vector>
 
+#include "scanmend/core/disjoint_sets.h"
 #include "scanmend/detect/detect_holes.h"
 #include "sparse_grid.h"
 
 namespace scanmend::detail {
-
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t i) {
-    while (parent[i] != i)
-      i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  }
-};
 
 // The flood's nodes: stored cells, then one node per unstored block (those are all "far"), then
 // the space past the grid's bounding box.

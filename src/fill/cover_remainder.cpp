@@ -4,9 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <numeric>
 
 #include "fill_internal.h"
+#include "scanmend/core/disjoint_sets.h"
+#include "scanmend/detect/open_fan.h"
 #include "scanmend/select/local_frame.h"
 
 namespace scanmend::fill_detail {
@@ -41,25 +42,18 @@ Pool make_pool(const FillPreparation::Impl& s, std::span<const Index> ball, cons
 /// `n` does not count: where the surface folds over at the rim, a height field runs on flat
 /// across the fold (normals along the plane's) and would otherwise seem to close the rim there.
 bool is_open(const Pool& p, const Vec3f& c, const Vec3f& n, std::size_t self, float radius,
-             float max_gap, bool fold_rule, std::vector<Neighbor>& nb) {
-  const Vec3f t = n.unitOrthogonal();
-  const Vec3f b = n.cross(t);
+             float max_gap, bool fold_rule, std::vector<Neighbor>& nb, std::vector<Vec3f>& fan) {
   p.tree->radius(c, radius, nb);
-  std::vector<float> angles;
+  fan.clear();
   for (const Neighbor& q : nb) {
     if (std::size_t(q.index) == self) continue;
     if (fold_rule && std::size_t(q.index) >= p.inputs && p.nrm[q.index].dot(n) < 0.5f) continue;
+    // A point on top of c (in projection) has no direction; the fan test ignores it too.
     const Vec3f d = p.pos[q.index] - c;
-    const float x = d.dot(t), y = d.dot(b);
-    if (x * x + y * y <= 1e-12f * radius * radius) continue;
-    angles.push_back(std::atan2(y, x));
+    if ((d - d.dot(n) * n).squaredNorm() <= 1e-12f * radius * radius) continue;
+    fan.push_back(p.pos[q.index]);
   }
-  if (angles.size() < 4) return true;
-  std::sort(angles.begin(), angles.end());
-  float gap = angles.front() + 2 * std::numbers::pi_v<float> - angles.back();
-  for (std::size_t k = 1; k < angles.size(); ++k)
-    gap = std::max(gap, angles[k] - angles[k - 1]);
-  return gap > max_gap;
+  return fan.size() < 4 || largest_angular_gap(c, n, fan) > max_gap;
 }
 
 /// Groups `open` (pool indices, increasing) by single linkage at `link` between points whose
@@ -72,26 +66,17 @@ std::vector<std::vector<std::size_t>> link_groups(const Pool& p, std::span<const
   for (std::size_t i : open)
     pts.push_back(p.pos[i]);
   const KdTree tree(pts);
-  std::vector<std::size_t> parent(open.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](std::size_t x) {
-    while (parent[x] != x)
-      x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  DisjointSets sets(open.size());
   std::vector<Neighbor> nb;
   for (std::size_t k = 0; k < pts.size(); ++k) {
     tree.radius(pts[k], link, nb);
-    for (const Neighbor& q : nb) {
-      if (p.nrm[open[k]].dot(p.nrm[open[q.index]]) < 0.5f) continue;
-      const std::size_t a = find(k), b = find(q.index);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    for (const Neighbor& q : nb)
+      if (p.nrm[open[k]].dot(p.nrm[open[q.index]]) >= 0.5f) sets.unite(Index(k), q.index);
   }
   std::vector<std::vector<std::size_t>> groups;
   std::vector<std::ptrdiff_t> slot(open.size(), -1);
   for (std::size_t k = 0; k < open.size(); ++k) {
-    const std::size_t r = find(k);
+    const std::size_t r = sets.find(Index(k));
     if (slot[r] < 0) slot[r] = std::ptrdiff_t(groups.size()), groups.emplace_back();
     groups[std::size_t(slot[r])].push_back(open[k]);
   }
@@ -152,7 +137,7 @@ std::size_t fill_loop(const Pool& p, std::span<const std::size_t> loop,
   }
   if (local.size() < 6) return 0;
   const ThinPlateSpline spline = fit_spline(local, options.max_spline_points, r + reach, false);
-  std::vector<Vec3f> pos, nrm;
+  std::vector<Vec3f> pos, nrm, fan;
   for (const Eigen::Vector2f& xy : hex_samples(outline, a, 0.25f * a)) {
     if (xy.norm() >= r) continue;
     const Vec3f world = f.to_world(Vec3f(xy.x(), xy.y(), spline.height(xy.x(), xy.y())));
@@ -162,7 +147,8 @@ std::size_t fill_loop(const Pool& p, std::span<const std::size_t> loop,
     const Vec3f n = (-g.x() * f.u - g.y() * f.v + f.w).normalized();
     // Only where the surface is still open: a sample with existing surface all around it lies
     // over (or under) what is already there, not in the remaining hole.
-    if (!is_open(p, world, n, p.pos.size(), options.open_sample_spacings * a, max_gap, false, nb))
+    if (!is_open(p, world, n, p.pos.size(), options.open_sample_spacings * a, max_gap, false, nb,
+                 fan))
       continue;
     pos.push_back(world);
     nrm.push_back(n);
@@ -175,6 +161,46 @@ std::size_t fill_loop(const Pool& p, std::span<const std::size_t> loop,
     out.colors.insert(out.colors.end(), hc.colors.begin(), hc.colors.end());
   }
   return pos.size();
+}
+
+struct KeptPatches {
+  std::size_t points = 0;   ///< points appended
+  std::size_t patches = 0;  ///< patches that kept at least one point
+};
+
+/// Appends the round's `patches` to `out` in order, dropping each point nearer than `min_gap` to
+/// a kept point of an earlier patch (one tree over the whole round).
+KeptPatches keep_apart(std::span<const HoleOutput> patches, float min_gap, bool colored,
+                       HoleOutput& out) {
+  std::vector<Vec3f> all;
+  std::vector<std::uint32_t> patch_of;
+  for (std::size_t g = 0; g < patches.size(); ++g)
+    for (const Vec3f& q : patches[g].positions)
+      all.push_back(q), patch_of.push_back(std::uint32_t(g));
+  KeptPatches result;
+  if (all.empty()) return result;
+  const KdTree tree(all);
+  std::vector<char> kept(all.size(), 0);
+  std::vector<Neighbor> nb;
+  std::size_t k = 0;
+  for (std::size_t g = 0; g < patches.size(); ++g) {
+    const HoleOutput& patch = patches[g];
+    const std::size_t count_before = result.points;
+    for (std::size_t j = 0; j < patch.positions.size(); ++j, ++k) {
+      tree.radius(all[k], min_gap, nb);
+      const bool clash = std::any_of(nb.begin(), nb.end(), [&](const Neighbor& q) {
+        return kept[q.index] && patch_of[q.index] < g && q.sq_distance < min_gap * min_gap;
+      });
+      if (clash) continue;
+      kept[k] = 1;
+      ++result.points;
+      out.positions.push_back(patch.positions[j]);
+      out.normals.push_back(patch.normals[j]);
+      if (colored) out.colors.push_back(patch.colors[j]);
+    }
+    result.patches += result.points > count_before;
+  }
+  return result;
 }
 
 }  // namespace
@@ -193,6 +219,7 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
   const float test_radius = options.open_test_spacings * a;
   const float max_gap = options.open_gap_degrees * std::numbers::pi_v<float> / 180;
   std::vector<Neighbor> nb;
+  std::vector<Vec3f> fan;
   s.tree->radius(hole.center, ball_radius + test_radius + options.spline_band_spacings * a, nb);
   std::vector<Index> ball;
   for (const Neighbor& q : nb)
@@ -211,10 +238,9 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
     const Pool pool = make_pool(s, ball, out);
     std::vector<std::size_t> open;
     for (std::size_t i : test)
-      if (is_open(pool, pool.pos[i], pool.nrm[i], i, test_radius, max_gap, true, nb))
+      if (is_open(pool, pool.pos[i], pool.nrm[i], i, test_radius, max_gap, true, nb, fan))
         open.push_back(i);
     if (open.size() < options.min_open_points) break;
-    std::size_t added = 0;
     const std::size_t before = out.positions.size();
     const std::vector<std::vector<std::size_t>> groups =
         link_groups(pool, open, options.open_link_spacings * a);
@@ -222,6 +248,9 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
     for (std::size_t g = 0; g < groups.size(); ++g)
       for (std::size_t i : groups[g])
         group_of[i] = g;
+    // Each group's patch keeps off the pool (everything before this round); the patches of one
+    // round are then kept off each other in group order.
+    std::vector<HoleOutput> patches;
     for (std::size_t g = 0; g < groups.size(); ++g) {
       const std::vector<std::size_t>& loop = groups[g];
       // A remaining hole is bounded by the scan's own open rim: a group of new points alone is
@@ -240,34 +269,19 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
       limits.erase(std::unique(limits.begin(), limits.end()), limits.end());
       HoleOutput patch;
       if (fill_loop(pool, loop, limits, a, options.spline_band_spacings * a, hole.center,
-                    ball_radius, max_gap, options, colored, patch) == 0)
-        continue;
-      // fill_loop keeps off the pool (everything before this round); this keeps the patches of
-      // one round off each other.
-      const std::vector<Vec3f> round_pts(out.positions.begin() + std::ptrdiff_t(before),
-                                         out.positions.end());
-      const KdTree round_tree(round_pts);
-      std::size_t kept = 0;
-      for (std::size_t k = 0; k < patch.positions.size(); ++k) {
-        if (!round_pts.empty() && std::sqrt(round_tree.nearest(patch.positions[k]).sq_distance) <
-                                      options.min_existing_distance * a)
-          continue;
-        out.positions.push_back(patch.positions[k]);
-        out.normals.push_back(patch.normals[k]);
-        if (colored) out.colors.push_back(patch.colors[k]);
-        ++kept;
-      }
-      added += kept;
-      if (kept > 0) ++rep.remainder_patches;
+                    ball_radius, max_gap, options, colored, patch) > 0)
+        patches.push_back(std::move(patch));
     }
-    if (added == 0) break;
+    const KeptPatches kept = keep_apart(patches, options.min_existing_distance * a, colored, out);
+    rep.remainder_patches += kept.patches;
+    if (kept.points == 0) break;
     // New points only add neighbours, so a closed point stays closed: the next round tests the
     // points open in this one and the points this round added (pool indices are stable).
     test = open;
     for (std::size_t i = before; i < out.positions.size(); ++i)
       test.push_back(ball.size() + i);
     rep.rounds = round;
-    rep.remainder_points += added;
+    rep.remainder_points += kept.points;
   }
 }
 

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <limits>
 
+#include "scanmend/core/disjoint_sets.h"
 #include "scanmend/core/error.h"
 #include "scanmend/spatial/kd_tree.h"
 
@@ -15,12 +16,6 @@ float segment_distance(const Vec3f& p, const Vec3f& a, const Vec3f& b) {
   const float len2 = ab.squaredNorm();
   const float t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.f, 1.f) : 0.f;
   return (p - (a + t * ab)).norm();
-}
-
-Index find_root(std::vector<Index>& parent, Index x) {
-  while (parent[x] != x)
-    x = parent[x] = parent[parent[x]];
-  return x;
 }
 
 }  // namespace
@@ -77,14 +72,12 @@ CurveSelection select_by_curve(std::span<const Vec3f> positions, const KnnGraph&
     if (curve_distance(positions[i]) <= band) in_band[i] = 1;
 
   // Components of the graph without the band (edges taken both ways: union-find).
-  std::vector<Index> parent(n);
-  std::iota(parent.begin(), parent.end(), Index(0));
+  DisjointSets sets(n);
   for (Index i = 0; i < n; ++i) {
     if (in_band[i]) continue;
     for (Index j : graph.neighbors(i)) {
       if (in_band[j]) continue;
-      Index a = find_root(parent, i), b = find_root(parent, j);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      sets.unite(i, j);
     }
   }
   std::vector<std::size_t> size(n, 0);
@@ -93,11 +86,11 @@ CurveSelection select_by_curve(std::span<const Vec3f> positions, const KnnGraph&
       ++out.band_points;
       continue;
     }
-    ++size[find_root(parent, i)];
+    ++size[sets.find(i)];
   }
   std::vector<Index> roots;
   for (Index i = 0; i < n; ++i)
-    if (!in_band[i] && parent[i] == i) roots.push_back(i);
+    if (!in_band[i] && sets.parent[i] == i) roots.push_back(i);
   out.components = int(roots.size());
   if (roots.empty()) return out;
   std::stable_sort(roots.begin(), roots.end(), [&](Index a, Index b) { return size[a] > size[b]; });
@@ -108,7 +101,7 @@ CurveSelection select_by_curve(std::span<const Vec3f> positions, const KnnGraph&
     tree.knn(*options.seed, std::min<std::size_t>(n, 64), nb);
     for (const Neighbor& q : nb)
       if (!in_band[q.index]) {
-        chosen = find_root(parent, q.index);
+        chosen = sets.find(q.index);
         break;
       }
     other = chosen == roots[0] && roots.size() >= 2 ? roots[1] : roots[0];
@@ -119,11 +112,11 @@ CurveSelection select_by_curve(std::span<const Vec3f> positions, const KnnGraph&
       int votes_in = 0, votes_out = 0;
       for (Index j : graph.neighbors(i)) {
         if (in_band[j]) continue;
-        const Index root = find_root(parent, j);
+        const Index root = sets.find(j);
         votes_in += root == chosen, votes_out += root == other && other != chosen;
       }
       if (votes_in > 0 && votes_in >= votes_out) out.inside.push_back(i);
-    } else if (find_root(parent, i) == chosen) {
+    } else if (sets.find(i) == chosen) {
       out.inside.push_back(i);
     } else {
       ++out.other_side;
