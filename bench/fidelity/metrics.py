@@ -142,6 +142,8 @@ class FillContext:
         # Reference levels among input points at the true rims (seam) and of the removed truth
         # (detail), per hole.
         self.ref = {}
+        self.truth_xyz = np.concatenate([in_xyz, self.rem_noisy]) if len(self.rem_noisy) else in_xyz
+        self.truth_kd = cKDTree(self.truth_xyz)
         for h in truth["holes"]:
             rim = np.asarray(h["rim"], int)
             sel = self.rem_hole == h["id"]
@@ -161,6 +163,17 @@ class FillContext:
                 if in_rgb is not None:
                     r["seam_col"] = float(_colour_step(in_rgb[rim], in_xyz[rim], in_rgb,
                                                        self.in_kd, skip_self=True).mean())
+            # Two-sided step (seam2): the same points against the whole cloud around them, the
+            # removed truth in place, so a perfect fill scores the surface's own level; the input
+            # level: input points 2-4 s outside the hole against their input neighbours.
+            if near.any():
+                r["seam2_truth"] = float(_plane_step(self.rem_noisy[sel][near], self.truth_xyz,
+                                                     self.truth_kd, skip_self=True).mean() / self.s)
+            d_in = cKDTree(self.rem_noisy[sel]).query(in_xyz)[0] if sel.any() else None
+            ring = (d_in > 2 * self.s) & (d_in <= 4 * self.s) if d_in is not None else None
+            if ring is not None and ring.sum() >= 3:
+                r["seam2_input"] = float(_plane_step(in_xyz[ring], in_xyz, self.in_kd,
+                                                     skip_self=True).mean() / self.s)
             self.ref[h["id"]] = r
         self.detail_all = float(surface_variation(self.full_xyz, self.rem_noisy).mean()) \
             if len(self.rem_noisy) else None
@@ -214,6 +227,12 @@ def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
                 truthv = (ref.get("seam_truth") if ref is not None else
                           np.nanmean([ctx.ref[k].get("seam_truth", np.nan) for k in ctx.ref]))
                 r["seam_pos_truth"] = None if truthv is None else float(truthv)
+                r["seam2_pos"] = float(_plane_step(q[near_rim], out_xyz, out_kd,
+                                                   skip_self=True).mean() / s)
+                for key in ("seam2_truth", "seam2_input"):
+                    v = (ref.get(key) if ref is not None else
+                         np.nanmean([ctx.ref[k].get(key, np.nan) for k in ctx.ref]))
+                    r[key] = None if v is None or not np.isfinite(v) else float(v)
         if new_rgb is not None and ctx.rem_rgb is not None and len(rem):
             _, j = cKDTree(rem).query(q)
             r["color_de"] = float(delta_e76(new_rgb[sel_new], ctx.rem_rgb[sel_rem][j]).mean())

@@ -17,7 +17,8 @@ FILL_METHODS = ["scanmend", "scanmend_smooth", "scanmend_donor", "poisson", "cga
 FILL_COLS = [("dist_mean", "dist/s mean"), ("dist_p95", "dist/s p95"),
              ("coverage_miss", "uncovered"), ("density", "density"), ("detail", "detail"),
              ("color_de", "ΔE"), ("seam_pos", "seam pos/s"), ("seam_pos_ref", "(input)"),
-             ("seam_pos_truth", "(truth)"),
+             ("seam_pos_truth", "(truth)"), ("seam2_pos", "seam2 pos/s"),
+             ("seam2_input", "(input)"), ("seam2_truth", "(truth)"),
              ("seam_col", "seam ΔE"), ("seam_col_ref", "(input)")]
 
 
@@ -286,7 +287,7 @@ def write(doc, out_dir):
          "points / input's; detail: surface variation of new points / removed true points'; "
          "ΔE: CIE76 against the nearest removed true point; seam: step at the rim (new points "
          "near the rim against input neighbours) with the same among input rim points and among "
-         "the removed true points near the rim (what a perfect fill scores) in brackets. Colour baselines use the removed true positions (oracle geometry), so only "
+         "the removed true points near the rim (what a perfect fill scores) in brackets; seam2: the two-sided step (the same new points against all their output neighbours), with input points 2-4 s outside the hole against input neighbours, and the truth, in brackets. Colour baselines use the removed true positions (oracle geometry), so only "
          "their colour columns mean anything."]
     L += fill_summary(doc)
     L += ["", "## Summary: detection", ""] + det_summary(doc)
@@ -310,7 +311,8 @@ def write(doc, out_dir):
 README_BEGIN = "<!-- bench:summary:begin (written by scripts/bench; do not edit) -->"
 README_END = "<!-- bench:summary:end -->"
 README_COLS = [("dist_mean", "dist/s"), ("coverage_miss", "uncovered"), ("color_de", "ΔE"),
-               ("seam_pos", "seam pos/s"), ("seam_pos_truth", "(truth)")]
+               ("seam_pos", "seam pos/s"), ("seam_pos_truth", "(truth)"),
+               ("seam2_pos", "seam2 pos/s"), ("seam2_input", "(input)")]
 
 
 def readme_summary(doc, rel):
