@@ -100,6 +100,15 @@ def surface_variation(points, queries, k=16):
     return ev[:, 0] / np.maximum(ev.sum(1), 1e-300)
 
 
+def areal_density(points, kd, queries, k=8):
+    """Median of k / (π d_k²) over the queries (points of `points`, self skipped): points per
+    unit area of the surface around them, whatever the sampling's pattern."""
+    if len(queries) == 0:
+        return None
+    dk = kd.query(queries, k=k + 1)[0][:, -1]
+    return float(np.median(k / (np.pi * np.maximum(dk, 1e-300) ** 2)))
+
+
 def _plane_step(query, ref_pts, ref_kd, k=8, skip_self=False):
     """|distance| of each query to the PCA plane of its k nearest reference points."""
     kk = k + 1 if skip_self else k
@@ -190,6 +199,9 @@ def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
     s = ctx.s
     out_xyz = np.concatenate([ctx.in_xyz, new_xyz]) if len(new_xyz) else ctx.in_xyz
     out_kd = cKDTree(out_xyz)
+    out_rgb = None
+    if new_rgb is not None and ctx.in_rgb is not None and ctx.rem_rgb is not None:
+        out_rgb = np.concatenate([ctx.in_rgb, new_rgb]) if len(new_xyz) else ctx.in_rgb
     rows = []
     for h in ctx.truth["holes"] + [None]:
         if h is None:
@@ -204,6 +216,12 @@ def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
         r = {"hole": hid, "new_points": int(len(q)), "removed_points": int(len(rem))}
         if geometry:
             r["coverage_miss"] = float(np.mean(out_kd.query(rem)[0] > 1.5 * s)) if len(rem) else None
+        # Truth-side ΔE: every removed true point against the colour of the output point nearest
+        # it, new or input. A region left open is scored by the rim colour beside it, so unlike
+        # the mean over new points this cannot be lowered by not covering where colour is hard.
+        if out_rgb is not None and len(rem):
+            _, j = out_kd.query(rem)
+            r["color_de_truth"] = float(delta_e76(out_rgb[j], ctx.rem_rgb[sel_rem]).mean())
         if len(q) == 0:
             rows.append(r)
             continue
@@ -212,6 +230,15 @@ def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
             r["dist_mean"], r["dist_p95"] = float(d.mean()), float(np.percentile(d, 95))
             nn = out_kd.query(q, k=2)[0][:, 1]
             r["density"] = float(np.median(nn) / ctx.in_nn_median)
+            # Points per area inside the hole (new points > 2 s from the input) over the truth's
+            # there: a regular lattice at the input's median NN spacing is denser than an
+            # irregular scan sampling with the same median spacing.
+            inner = q[ctx.in_kd.query(q)[0] > 2 * s]
+            rin = ctx.rem_noisy[sel_rem]
+            rin = rin[ctx.in_kd.query(rin)[0] > 2 * s] if len(rin) else rin
+            if len(inner) >= 10 and len(rin) >= 10:
+                r["density_areal"] = (areal_density(out_xyz, out_kd, inner) /
+                                      areal_density(ctx.truth_xyz, ctx.truth_kd, rin))
             dv = surface_variation(out_xyz, q)
             if ref is not None:
                 r["detail"] = float(dv.mean() / max(ref["detail"], 1e-300))

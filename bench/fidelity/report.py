@@ -15,8 +15,10 @@ DET_GROUPS = [("geometry", "punched closed models, clean"),
               ("open", "open scans (border + real holes)")]
 FILL_METHODS = ["scanmend", "scanmend_smooth", "scanmend_donor", "poisson", "cgal_fair", "rim_nearest_colour", "rim_mean_colour"]
 FILL_COLS = [("dist_mean", "dist/s mean"), ("dist_p95", "dist/s p95"),
-             ("coverage_miss", "uncovered"), ("density", "density"), ("detail", "detail"),
-             ("color_de", "ΔE"), ("seam_pos", "seam pos/s"), ("seam_pos_ref", "(input)"),
+             ("coverage_miss", "uncovered"), ("density", "density"),
+             ("density_areal", "areal density"), ("detail", "detail"),
+             ("color_de", "ΔE"), ("color_de_truth", "ΔE truth-side"),
+             ("seam_pos", "seam pos/s"), ("seam_pos_ref", "(input)"),
              ("seam_pos_truth", "(truth)"), ("seam2_pos", "seam2 pos/s"),
              ("seam2_input", "(input)"), ("seam2_truth", "(truth)"),
              ("seam_col", "seam ΔE"), ("seam_col_ref", "(input)")]
@@ -284,8 +286,11 @@ def write(doc, out_dir):
          "## Summary: fill", "",
          "dist/s: distance of new points to the true surface over s; uncovered: removed true "
          "points farther than 1.5 s from any output point; density: median NN spacing of new "
-         "points / input's; detail: surface variation of new points / removed true points'; "
-         "ΔE: CIE76 against the nearest removed true point; seam: step at the rim (new points "
+         "points / input's; areal density: points per area (8-NN) of new points more than 2 s "
+         "inside the hole / the removed truth's; detail: surface variation of new points / removed true points'; "
+         "ΔE: CIE76 of new points against the nearest removed true point; ΔE truth-side: of every "
+         "removed true point against the nearest output point (new or input, so an open region "
+         "scores the rim colour beside it); seam: step at the rim (new points "
          "near the rim against input neighbours) with the same among input rim points and among "
          "the removed true points near the rim (what a perfect fill scores) in brackets; seam2: the two-sided step (the same new points against all their output neighbours), with input points 2-4 s outside the hole against input neighbours, and the truth, in brackets. Colour baselines use the removed true positions (oracle geometry), so only "
          "their colour columns mean anything."]
@@ -311,6 +316,7 @@ def write(doc, out_dir):
 README_BEGIN = "<!-- bench:summary:begin (written by scripts/bench; do not edit) -->"
 README_END = "<!-- bench:summary:end -->"
 README_COLS = [("dist_mean", "dist/s"), ("coverage_miss", "uncovered"), ("color_de", "ΔE"),
+               ("color_de_truth", "ΔE truth-side"),
                ("seam_pos", "seam pos/s"), ("seam_pos_truth", "(truth)"),
                ("seam2_pos", "seam2 pos/s"), ("seam2_input", "(input)")]
 
