@@ -102,6 +102,18 @@ InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const
   return rim;
 }
 
+std::vector<Index> trim_to_inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids,
+                                     const PlaneFit& fit, float band) {
+  const InnerRim inner = inner_rim(pts, ids, fit, fit.center);
+  std::vector<Index> out;
+  for (const Index p : ids) {
+    const Vec3f d = pts[p] - fit.center;
+    const float x = d.dot(fit.u), y = d.dot(fit.v);
+    if (std::hypot(x, y) <= inner.radius[sector_of(std::atan2(y, x))] + band) out.push_back(p);
+  }
+  return out;
+}
+
 float cap_height(std::span<const Vec3f> pts, std::span<const Vec3f> normals,
                  std::span<const Index> ids, const PlaneFit& fit, const Vec3f& center) {
   std::vector<float> heights;

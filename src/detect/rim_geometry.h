@@ -39,6 +39,12 @@ struct InnerRim {
 InnerRim inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit,
                    const Vec3f& center);
 
+// The points of `ids` lying at most `band` behind the inner rim around `fit.center` (in each
+// of the 36 sectors, radius ≤ the sector's innermost radius + band): the rim without the spurs
+// of boundary points (a crease ending at the hole) that run outward from it.
+std::vector<Index> trim_to_inner_rim(std::span<const Vec3f> pts, std::span<const Index> ids,
+                                     const PlaneFit& fit, float band);
+
 // Height above the rim's plane of the surface missing from a hole, at `center` (in that plane).
 // The paraboloid z = k ρ² continuing the rim's tangent planes across the gap: a rim point at
 // distance ρ whose surface rises towards the centre with slope m implies k = m / (2ρ), i.e. a

@@ -94,11 +94,24 @@ struct DetectOptions {
   /// joined false boundary points into false holes.
   float curve_link_spacings = 3.0f;
   /// A rim curve is a hole only when at least this fraction of its points have their widest
-  /// open-fan gap facing the curve's centre (an outer border's gaps face away from it).
+  /// open-fan gap facing the curve's centre (an outer border's gaps face away from it); a far
+  /// membrane is a border when fewer than this fraction of its rim points do.
   float min_inward_fraction = 0.65f;
   /// A rim curve is a hole only when its points' tangent planes agree with the curve's plane:
-  /// mean |point normal · curve normal| at least this.
-  float min_rim_parallel = 0.7f;
+  /// mean |point normal · curve normal| at least this (a ring of false boundary points around a
+  /// limb has them across, ≈ 0). A hole across a fold of angle β has about cos(β / 2), so 0.5
+  /// admits folds up to 120°: measured 0.68 at 105°, 0.52–0.65 at 110–118° (without spurs),
+  /// 0.58 on the Kinect frame's round hole, whose rim runs over a depth step; 0.7 (until
+  /// session 5) missed them. No other rim curve of the benchmark or of detect_eval's cases is
+  /// accepted down to 0.2 (docs/detect.md, session 5).
+  float min_rim_parallel = 0.5f;
+  /// A rim curve that bounds an empty, wide gap but fails the sheet tests (inward fans,
+  /// parallelism, coverage) is tried once more without its spurs: only its points within this
+  /// many rim spacings behind its inner rim, sector by sector (0: no second try). A crease of
+  /// boundary points ending at a hole (a sharp fold, a depth step) joins its curve. Measured
+  /// (docs/detect.md, session 5): 1.0 and 1.5 find the Kinect frame's round hole, 2.5 keeps
+  /// too much of the crease; no other case changes at 0–2.5.
+  float curve_spur_spacings = 1.5f;
   /// min_empty_ratio for rim curves (irregular holes: the centroid may come near the rim).
   float min_curve_empty_ratio = 0.2f;
   /// A rim curve is a hole only when at most this many samples (other than its own points) lie
