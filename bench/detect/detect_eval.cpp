@@ -321,8 +321,8 @@ void score_real_rims(const PointCloud& cloud, const HoleDetectionResult& res, fl
 }
 
 // Options from the environment (DETECT_FAN, DETECT_SHIFT, DETECT_PROBE, DETECT_CLEAR, DETECT_K,
-// DETECT_CELL, DETECT_EMPTY, DETECT_COVER, DETECT_CURVES, DETECT_INWARD, DETECT_PAR, DETECT_CEMPTY,
-// ...), for tuning without rebuilding.
+// DETECT_CELL, DETECT_EMPTY, DETECT_COVER, DETECT_CURVES, DETECT_INWARD, DETECT_PAR, DETECT_SPUR,
+// DETECT_CEMPTY, ...), for tuning without rebuilding.
 DetectOptions options_from_env() {
   DetectOptions o;
   if (const char* v = std::getenv("DETECT_FAN")) o.fan_angle_deg = std::stof(v);
@@ -332,6 +332,7 @@ DetectOptions options_from_env() {
   if (const char* v = std::getenv("DETECT_CURVES")) o.rim_curve_holes = std::stoi(v) != 0;
   if (const char* v = std::getenv("DETECT_INWARD")) o.min_inward_fraction = std::stof(v);
   if (const char* v = std::getenv("DETECT_PAR")) o.min_rim_parallel = std::stof(v);
+  if (const char* v = std::getenv("DETECT_SPUR")) o.curve_spur_spacings = std::stof(v);
   if (const char* v = std::getenv("DETECT_CEMPTY")) o.min_curve_empty_ratio = std::stof(v);
   if (const char* v = std::getenv("DETECT_SADDLE")) o.min_saddle_cells = std::stof(v);
   if (const char* v = std::getenv("DETECT_K")) o.boundary_k = std::size_t(std::stoi(v));
