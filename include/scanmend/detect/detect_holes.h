@@ -100,7 +100,7 @@ struct DetectOptions {
   /// A rim curve is a hole only when its points' tangent planes agree with the curve's plane:
   /// mean |point normal · curve normal| at least this (a ring of false boundary points around a
   /// limb has them across, ≈ 0). A hole across a fold of angle β has about cos(β / 2), so 0.5
-  /// admits folds up to 120°: measured 0.68 at 105°, 0.52–0.65 at 110–118° (without spurs),
+  /// admits folds up to 120°: measured 0.68 at 105°, 0.52–0.67 at 110–118° (without spurs),
   /// 0.58 on the Kinect frame's round hole, whose rim runs over a depth step; 0.7 (until
   /// session 5) missed them. No other rim curve of the benchmark or of detect_eval's cases is
   /// accepted down to 0.2 (docs/detect.md, session 5).
