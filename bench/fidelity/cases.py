@@ -243,10 +243,28 @@ def build_fill_case(out, src, name, seed, n_holes=4, noise=0.0, kind="geometry",
     return truth
 
 
-def build_real_case(out, src, name, kind="real", min_radius_over_s=1.5):
+def depth_jump_share(src, loop):
+    """The share of a boundary loop's perimeter in depth-jump edges (3-D length > 6 x the median
+    nearest-neighbour distance, kinect_source's threshold): 1 for an occlusion outline, whose
+    rim runs along a silhouette and the surface behind it, 0 for a hole in one surface."""
+    be = meshutil.boundary_edges(src.faces)
+    inloop = np.isin(be, loop).all(1)
+    e = be[inloop]
+    if len(e) == 0:
+        return 0.0
+    d = np.linalg.norm(src.xyz[e[:, 0]] - src.xyz[e[:, 1]], axis=1)
+    jump = 6.0 * np.median(src.kd.query(src.xyz, k=2)[0][:, 1])
+    return float(d[d > jump].sum() / d.sum())
+
+
+def build_real_case(out, src, name, kind="real", min_radius_over_s=1.5, max_jump_share=0.6):
     """Real holes (no known fill): the input as it is; true holes = the mesh's boundary loops,
     the longest loop of an open scan is its border; loops whose mean radius is below
-    min_radius_over_s x s are listed as minor and not scored. Intact closed models: 0 holes."""
+    min_radius_over_s x s are listed as minor and not scored. Loops of an open scan with at
+    least max_jump_share of their perimeter in depth jumps are occlusion outlines (a foreground
+    silhouette and the surface behind it, their "centre" in the air between the two): listed,
+    not scored, and detections near them still count as false (docs/benchmark.md).
+    Intact closed models: 0 holes."""
     os.makedirs(out, exist_ok=True)
     plyio.write_ply(os.path.join(out, "input.ply"), src.xyz, src.nrm, src.rgb,
                     comment=f"scanmend benchmark case {name}")
@@ -254,7 +272,7 @@ def build_real_case(out, src, name, kind="real", min_radius_over_s=1.5):
     border = []
     if kind == "open" and loops:
         border, loops = loops[0], loops[1:]
-    holes, minor = [], []
+    holes, minor, occlusion = [], [], []
     for l in loops:
         p = src.xyz[l]
         c = p.mean(0)
@@ -262,12 +280,18 @@ def build_real_case(out, src, name, kind="real", min_radius_over_s=1.5):
         ev, evec = np.linalg.eigh(np.cov((p - c).T))
         h = {"center": list(map(float, c)), "radius": r, "normal": list(map(float, evec[:, 0])),
              "rim": [int(i) for i in l]}
-        (holes if r >= min_radius_over_s * src.s else minor).append(h)
+        if r < min_radius_over_s * src.s:
+            minor.append(h)
+        elif kind == "open" and depth_jump_share(src, l) >= max_jump_share:
+            occlusion.append(h)
+        else:
+            holes.append(h)
     for i, h in enumerate(holes):
         h["id"] = i
     truth = {"name": name, "kind": kind, "points": src.n, "spacing": src.s, "diag": src.diag,
              "has_color": src.rgb is not None, "holes": holes,
-             "border_rim": [int(i) for i in border], "minor_holes": minor}
+             "border_rim": [int(i) for i in border], "minor_holes": minor,
+             "occlusion_loops": occlusion}
     json.dump(truth, open(os.path.join(out, "truth.json"), "w"))
     return truth
 

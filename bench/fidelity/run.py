@@ -445,7 +445,9 @@ class Bench:
                                           spec["kind"])
             built[spec["name"]] = (cdir, truth, spec)
             log(f"case {spec['name']} built ({len(truth['holes'])} scored true holes, "
-                f"{len(truth['minor_holes'])} minor, border {len(truth['border_rim'])} points)")
+                f"{len(truth['minor_holes'])} minor, "
+                f"{len(truth.get('occlusion_loops', []))} occlusion outlines, "
+                f"border {len(truth['border_rim'])} points)")
         self.sources.clear()
         self.case_info = {k: {kk: v[1][kk] for kk in ("name", "kind", "points", "spacing",
                                                        "diag", "has_color")} |
