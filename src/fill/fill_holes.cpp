@@ -70,7 +70,7 @@ void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
                   const FillOptions& options, HoleOutput& out) {
   HoleFillReport& rep = out.report;
   const bool colored = s.cloud.has_colors();
-  const ThinPlateSpline& spline = h.spline;
+  const ThinPlateSpline& spline = !context_done && h.slope_spline ? *h.slope_spline : h.spline;
   const LocalFrame& frame = h.frame;
   for (std::size_t k = 0; k < h.samples.size(); ++k) {
     SampleValue& v = values[k];

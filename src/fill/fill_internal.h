@@ -34,6 +34,9 @@ struct FillPreparation::Impl {
   PrincipalCurvatures curvatures;
   std::vector<std::uint8_t> excluded;
   float spacing = 0;
+  /// `cloud.normals` are the input's own (measured by the scanner or taken from a mesh), not
+  /// estimated from the positions: only then do they add slope information to the fill.
+  bool measured_normals = false;
   SelectContext ctx;  // points into the members above
 
   struct CachedRanking {
@@ -82,10 +85,13 @@ struct HoleSetup {
   ThinPlateSpline spline;            // the smooth surface over the band (frame coordinates)
   std::unique_ptr<KdTree> rim_tree;  // over the hole's boundary points
   float spline_reach = 0;            // band points this close to the rim fit the splines
+  /// The smooth fill's surface when the input has its own normals: the band's heights and
+  /// slopes (fit_rim_spline, FillOptions::rim_slope_spacings). Unset: `spline`.
+  std::optional<ThinPlateSpline> slope_spline;
 
-  /// The `local` (frame) coordinates of those of `world` within spline_reach of the rim (all of
-  /// them when fewer than 12 are): the points the thin-plate splines are fitted to.
-  std::vector<Vec3f> near_rim(std::span<const Vec3f> world, std::span<const Vec3f> local) const;
+  /// The indices into `world` of its points within spline_reach of the rim (all of them when
+  /// fewer than 12 are): the points the hole's thin-plate spline is fitted to.
+  std::vector<Index> near_rim_indices(std::span<const Vec3f> world) const;
 
   /// In the rim band's annulus: beyond the outline (+ half a spacing), within band_outer.
   bool in_band(const Vec3f& world, float spacing) const;
@@ -96,6 +102,22 @@ struct HoleSetup {
 /// when `cross_validated` (gcv_lambda).
 ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale,
                            bool cross_validated);
+
+/// Band normals closer than this to edge-on to the plane (normal · w below it) give no slope
+/// point: the tangent-plane height of a near-vertical normal is unbounded.
+inline constexpr float kMinSlopeNormalZ = 0.3f;
+/// A slope point is kept only this far (× its step) in the plane from every band point: inside
+/// the hole, where there are no heights.
+inline constexpr float kSlopePointClearance = 0.5f;
+
+/// The hole's smooth surface with the rim band's slopes (Hermite-type data, docs/fill.md
+/// "Session 5: shape under domes"): the thin-plate spline of at most max_points / 2 (evenly
+/// subsampled) of the `local` band points and, for each whose normal (`normals`, frame
+/// coordinates) faces the plane, a slope point `slope_step` toward the hole's centre on its
+/// tangent plane, unless that lands on the band. λ = 1e-4 as fit_spline. slope_step ≤ 0:
+/// fit_spline(local, max_points, scale, false), bit for bit.
+ThinPlateSpline fit_rim_spline(std::span<const Vec3f> local, std::span<const Vec3f> normals,
+                               std::size_t max_points, float scale, float slope_step);
 
 /// Builds `out` (not movable: band_tree points into band_pos). `ranking` may be null (smooth).
 void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const CandidateRanking* ranking,

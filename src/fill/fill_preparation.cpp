@@ -15,9 +15,10 @@ namespace {
 // input's when it has them and they agree with the detector's orientation (or the detector gave
 // none), the detector's otherwise, estimated and MST-oriented as a last resort.
 std::vector<Vec3f> oriented_normals(const PointCloud& cloud, const HoleDetectionResult& holes,
-                                    const KnnGraph& graph) {
+                                    const KnnGraph& graph, bool& measured) {
   const std::size_t n = cloud.size();
   const bool have_detect = holes.oriented_normals.size() == n;
+  measured = cloud.has_normals();
   if (cloud.has_normals()) {
     if (!have_detect) return cloud.normals;
     std::size_t agree = 0, compared = 0;
@@ -35,6 +36,7 @@ std::vector<Vec3f> oriented_normals(const PointCloud& cloud, const HoleDetection
         v = -v;
       return flipped;
     }
+    measured = false;
   }
   std::vector<Vec3f> estimated;
   const auto estimate = [&] {
@@ -64,7 +66,7 @@ void build_shared(const PointCloud& input, const HoleDetectionResult& holes,
   s.cloud.colors = input.colors;
   s.tree = std::make_unique<KdTree>(s.cloud.positions);
   s.graph = build_knn_graph(*s.tree, 16);
-  s.cloud.normals = oriented_normals(input, holes, s.graph);
+  s.cloud.normals = oriented_normals(input, holes, s.graph, s.measured_normals);
   for (Vec3f& v : s.cloud.normals) {
     const float l = v.norm();
     v = l > 0 ? Vec3f(v / l) : Vec3f(Vec3f::UnitZ());

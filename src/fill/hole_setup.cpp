@@ -70,14 +70,53 @@ ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points,
   return ThinPlateSpline(pts, scale, cross_validated ? gcv_lambda(pts, scale, kLambda) : kLambda);
 }
 
-std::vector<Vec3f> HoleSetup::near_rim(std::span<const Vec3f> world,
-                                       std::span<const Vec3f> local) const {
-  std::vector<Vec3f> out;
+ThinPlateSpline fit_rim_spline(std::span<const Vec3f> local, std::span<const Vec3f> normals,
+                               std::size_t max_points, float scale, float slope_step) {
+  if (slope_step <= 0 || normals.size() != local.size())
+    return fit_spline(local, max_points, scale, false);
+  // Half the budget for the band points, half for their slope points: the system stays as
+  // large as the plain fit's (max_points), so the fill costs what it did.
+  const std::size_t budget = std::max<std::size_t>(max_points / 2, 1);
+  const std::size_t stride = local.size() / budget + 1;
+  // A slope point only where there are no heights: one landing on the band adds nothing there
+  // but a conflict, and across a crease (a point of the far face, whose tangent plane cuts
+  // through the near one) a wrong height (FillHoles.SmoothSurfaceIsFittedNearTheRimNotOverAnEdge).
+  std::vector<Vec3f> flat(local.size());
+  for (std::size_t i = 0; i < local.size(); ++i)
+    flat[i] = Vec3f(local[i].x(), local[i].y(), 0.f);
+  const KdTree flat_tree(flat);
+  const float clearance = kSlopePointClearance * slope_step;
+  std::vector<Vec3f> pts;
+  for (std::size_t i = 0; i < local.size(); i += stride) {
+    pts.push_back(local[i]);
+    const Vec3f& p = local[i];
+    const Vec3f& n = normals[i];
+    const float rho = std::hypot(p.x(), p.y());
+    // A normal near edge-on to the plane has no usable slope; a point at the centre no
+    // inward direction.
+    if (n.z() < kMinSlopeNormalZ || rho <= slope_step) continue;
+    // One step toward the hole's centre along the tangent plane of the point's normal: the
+    // first-order Taylor height h + ∇h·d with ∇h = −(n_x, n_y) / n_z.
+    const float dx = -slope_step * p.x() / rho, dy = -slope_step * p.y() / rho;
+    const Vec3f at(p.x() + dx, p.y() + dy, 0.f);
+    if (flat_tree.nearest(at).sq_distance < clearance * clearance) continue;
+    pts.emplace_back(p.x() + dx, p.y() + dy, p.z() - (n.x() * dx + n.y() * dy) / n.z());
+  }
+  constexpr double kLambda = 1e-4;  // nearly interpolating, as fit_spline
+  return ThinPlateSpline(pts, scale, kLambda);
+}
+
+std::vector<Index> HoleSetup::near_rim_indices(std::span<const Vec3f> world) const {
+  std::vector<Index> out;
   for (std::size_t i = 0; i < world.size() && rim_tree->size() > 0; ++i)
     if (rim_tree->nearest(world[i]).sq_distance <= spline_reach * spline_reach)
-      out.push_back(local[i]);
+      out.push_back(Index(i));
   // Too few near the rim (a sparse rim): the whole band rather than a degenerate fit.
-  if (out.size() < 12) out.assign(local.begin(), local.end());
+  if (out.size() < 12) {
+    out.resize(world.size());
+    for (std::size_t i = 0; i < world.size(); ++i)
+      out[i] = Index(i);
+  }
   return out;
 }
 
@@ -165,10 +204,27 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   h.rim_tree = std::make_unique<KdTree>(rim_pos);
   // The smooth surface is fitted near the rim only (FillOptions::spline_band_spacings).
   const float sb = options.spline_band_spacings;
-  h.spline_reach =
-      sb > 0 ? sb * std::max(s.spacing, h.sample_spacing) : std::numeric_limits<float>::infinity();
-  h.spline = fit_spline(h.near_rim(h.band_pos, h.band_local), options.max_spline_points,
-                        h.band_outer, false);
+  const float unit = std::max(s.spacing, h.sample_spacing);
+  h.spline_reach = sb > 0 ? sb * unit : std::numeric_limits<float>::infinity();
+  std::vector<Vec3f> fit_local, fit_normals;
+  for (Index i : h.near_rim_indices(h.band_pos)) {
+    fit_local.push_back(h.band_local[i]);
+    const Vec3f& n = h.band_nrm[i];
+    fit_normals.emplace_back(n.dot(h.frame.u), n.dot(h.frame.v), n.dot(h.frame.w));
+  }
+  h.spline = fit_spline(fit_local, options.max_spline_points, h.band_outer, false);
+  // With the input's own normals, the smooth fill also fits the band's slopes (FillOptions::
+  // rim_slope_spacings; docs/fill.md "Session 5: shape under domes"): the heights of a band 3
+  // spacings wide fix the rim's slope only loosely, and the middle of a dome is an extrapolation
+  // of it. Estimated normals are computed from the same heights (one-sided at the rim) and add
+  // no information: with them the slopes helped some cases and hurt others. A copied fill keeps
+  // the heights-only T_hole: T_hole − T_copy must stay ~0 on an exact copy
+  // (FillChoice.AdjustmentChangesTheFill), and slopes in the copy's spline too made the Kinect
+  // scan's copies worse (docs/fill.md).
+  h.slope_spline.reset();
+  if (s.measured_normals && options.rim_slope_spacings > 0)
+    h.slope_spline = fit_rim_spline(fit_local, fit_normals, options.max_spline_points, h.band_outer,
+                                    options.rim_slope_spacings * unit);
   // No sample lies farther from the centre than the farthest rim point: where the sheet curves
   // away from the plane, the outline's sectors can open wider than the hole.
   h.samples.clear();

@@ -79,6 +79,10 @@ TEST(FillHoles, ThinPlateDisplacementKeepsTheHolesCurvature) {
   thin.choices = laplace.choices = {choice};
   laplace.geometry_warp = GeometryWarp::Laplace;
   smooth.method = FillMethod::Smooth;
+  // The heights-only smooth surface, the T_hole the copy's detail is put on: with the input's
+  // normals (exact here) the smooth fill also fits the rim's slopes (FillOptions::
+  // rim_slope_spacings, docs/fill.md "Session 5"), and over this relief that is another surface.
+  smooth.rim_slope_spacings = 0;
   const FillResult rt = fill_holes(p.cloud, p.holes, thin);
   const FillResult rl = fill_holes(p.cloud, p.holes, laplace);
   const FillResult rs = fill_holes(p.cloud, p.holes, smooth);

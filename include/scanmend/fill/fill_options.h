@@ -65,6 +65,13 @@ struct FillOptions {
   /// band's far points bend a nearly interpolating spline wildly inside the hole (rocker arm,
   /// docs/fill.md). 0 or less, or fewer than 12 such points: the whole band.
   float spline_band_spacings = 3.0f;
+  /// When the input has its own normals, the smooth fill's surface (smooth method or fallback;
+  /// not the T_hole of a copy) also fits the rim band's slopes: for each fitted band point, a
+  /// point this many spacings (as spline_band_spacings) toward the hole's centre on the point's
+  /// tangent plane, where that lands in the hole (docs/fill.md, "Session 5: shape under
+  /// domes"). Estimated normals are never used so: they add no information to the heights they
+  /// come from. 0: heights only.
+  float rim_slope_spacings = 0.5f;
   /// The copy's thin-plate surface (GeometryWarp::ThinPlate) is smoothed by the λ of least
   /// generalized cross-validation score, so the noise of the copied band does not enter the
   /// displacement T_hole − T_copy; false: nearly interpolating, like the hole's (docs/fill.md).
