@@ -83,7 +83,8 @@ struct HoleSetup {
   float sample_spacing = 0;  // the rim's nearest-neighbour spacing
   std::vector<Eigen::Vector2f> samples;
   ThinPlateSpline spline;            // the smooth surface over the band (frame coordinates)
-  std::unique_ptr<KdTree> rim_tree;  // over the hole's boundary points
+  std::vector<Vec3f> rim_pos;        // the hole's boundary points (rim_tree keeps a span of them)
+  std::unique_ptr<KdTree> rim_tree;  // over rim_pos
   float spline_reach = 0;            // band points this close to the rim fit the splines
   /// The smooth fill's surface when the input has its own normals: the band's heights and
   /// slopes (fit_rim_spline, FillOptions::rim_slope_spacings). Unset: `spline`.

@@ -198,10 +198,9 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
       }
   }
   h.sample_spacing = nn.size() >= 3 ? median(nn) : s.spacing;
-  std::vector<Vec3f> rim_pos;
   for (Index i : hole.boundary)
-    rim_pos.push_back(cloud.positions[i]);
-  h.rim_tree = std::make_unique<KdTree>(rim_pos);
+    h.rim_pos.push_back(cloud.positions[i]);
+  h.rim_tree = std::make_unique<KdTree>(h.rim_pos);
   // The smooth surface is fitted near the rim only (FillOptions::spline_band_spacings).
   const float sb = options.spline_band_spacings;
   const float unit = std::max(s.spacing, h.sample_spacing);
