@@ -47,67 +47,68 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
     //   the punched holes ≥ 2.26);
     // - its rim is sampled like the surface next to it (the vertex-poor bottom cap of
     //   bunny_closed, a density fall-off, has sparser rim points: ratio 1.7–2.5 vs 1.2–1.5).
-    PlaneFit fit;
-    float mean_radius = 0;
-    RimCurveEvidence ev;
     // sheet: the tests a spur upsets (fans, tangent planes, coverage about a shifted centre);
     // gap: those it does not (an empty, wide gap, sampled like the surface around it).
     struct Verdict {
       bool sheet = false, empty = false, gap = false;
+      PlaneFit fit;
+      float mean_radius = 0;
+      RimCurveEvidence ev;
     };
     auto classify = [&](const std::vector<Index>& rim) {
       Verdict v;
-      fit = fit_plane(pts, rim);
+      v.fit = fit_plane(pts, rim);
       double radius = 0;
       double parallel = 0;
       std::size_t inward = 0;
       for (const Index p : rim) {
-        const Vec3f to_center = fit.center - pts[p];
+        const Vec3f to_center = v.fit.center - pts[p];
         radius += to_center.norm();
-        parallel += std::abs(fan.normals[p].dot(fit.normal));
+        parallel += std::abs(fan.normals[p].dot(v.fit.normal));
         if (fan.gap_direction[p].dot(to_center) > 0) ++inward;
       }
       parallel /= double(rim.size());
-      mean_radius = float(radius / double(rim.size()));
-      if (!(mean_radius > 0) || mean_radius > options.max_hole_radius) return v;
-      ev = rim_curve_evidence(pts, tree, graph, local6, fan, rim, fit, spacing, found);
+      v.mean_radius = float(radius / double(rim.size()));
+      if (!(v.mean_radius > 0) || v.mean_radius > options.max_hole_radius) return v;
+      v.ev = rim_curve_evidence(pts, tree, graph, local6, fan, rim, v.fit, spacing, found);
       v.sheet = double(inward) >= options.min_inward_fraction * double(rim.size()) &&
-                parallel >= options.min_rim_parallel && ev.coverage >= options.min_curve_coverage;
-      v.empty = ev.centre_gap >= options.min_curve_empty_ratio * mean_radius;
-      v.gap = ev.interior <= options.max_interior_samples &&
-              mean_radius >= options.min_gap_spacings * ev.rim_spacing &&
-              ev.spacing_ratio <= options.max_rim_spacing_ratio;
+                parallel >= options.min_rim_parallel && v.ev.coverage >= options.min_curve_coverage;
+      v.empty = v.ev.centre_gap >= options.min_curve_empty_ratio * v.mean_radius;
+      v.gap = v.ev.interior <= options.max_interior_samples &&
+              v.mean_radius >= options.min_gap_spacings * v.ev.rim_spacing &&
+              v.ev.spacing_ratio <= options.max_rim_spacing_ratio;
       return v;
     };
-    const Verdict whole = classify(boundary);
-    bool accept = whole.sheet && whole.empty && whole.gap;
-    if (!accept && whole.empty && whole.gap && options.curve_spur_spacings > 0) {
+    Verdict verdict = classify(boundary);
+    bool accept = verdict.sheet && verdict.empty && verdict.gap;
+    if (!accept && verdict.empty && verdict.gap && options.curve_spur_spacings > 0) {
       // Second chance without spurs, for a curve that bounds an empty, wide gap but fails the
       // sheet tests: a crease of boundary points that ends at the hole (a sharp fold, a depth
       // step) joins its curve; its points face along or away from the centre, tilt the curve's
       // plane and pull the centre off. Only the inner rim is the hole's: keep the points within
       // curve_spur_spacings rim spacings behind it, sector by sector, and test the sheet again
       // (and the centre's emptiness, the centre having moved).
-      PlaneFit cfit = fit;
-      cfit.center = ev.centre;
-      std::vector<Index> trimmed =
-          trim_to_inner_rim(pts, boundary, cfit, options.curve_spur_spacings * ev.rim_spacing);
+      PlaneFit cfit = verdict.fit;
+      cfit.center = verdict.ev.centre;
+      std::vector<Index> trimmed = trim_to_inner_rim(
+          pts, boundary, cfit, options.curve_spur_spacings * verdict.ev.rim_spacing);
       if (trimmed.size() >= options.min_hole_points && trimmed.size() < boundary.size()) {
-        const Verdict inner = classify(trimmed);
+        Verdict inner = classify(trimmed);
         accept = inner.sheet && inner.empty;
-        if (accept) boundary = std::move(trimmed);
+        if (accept) boundary = std::move(trimmed), verdict = std::move(inner);
       }
     }
     if (!accept) {
       ++diag.rejected_curves;
       continue;
     }
-    PlaneFit cfit = fit;
+    const RimCurveEvidence& ev = verdict.ev;
+    PlaneFit cfit = verdict.fit;
     cfit.center = ev.centre;
     Hole hole;
     hole.center = ev.centre;
-    hole.normal = fit.normal;
-    hole.radius = mean_radius;
+    hole.normal = verdict.fit.normal;
+    hole.radius = verdict.mean_radius;
     // No saddle from the fronts: the centre's distance to the samples is the field's value.
     detail::finish_hole(hole, pts, fan, oriented, boundary, cfit, ev.coverage, ev.centre_gap,
                         false);

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <queue>
 #include <utility>
 
@@ -9,6 +10,10 @@
 
 namespace scanmend::fill_detail {
 namespace {
+
+// The rim splines' smoothing: nearly interpolating (the middle of a dome is an extrapolation of
+// the rim band's curvature, which smoothing takes away; docs/fill.md).
+constexpr double kRimSplineLambda = 1e-4;
 
 /// Points within `radius` of `center` whose normal faces `up` (the hole's sheet, not a fold or
 /// the far side of a thin part), increasing.
@@ -66,8 +71,8 @@ ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points,
   const std::size_t stride = local.size() / std::max<std::size_t>(max_points, 1) + 1;
   for (std::size_t i = 0; i < local.size(); i += stride)
     pts.push_back(local[i]);
-  constexpr double kLambda = 1e-4;  // nearly interpolating
-  return ThinPlateSpline(pts, scale, cross_validated ? gcv_lambda(pts, scale, kLambda) : kLambda);
+  return ThinPlateSpline(
+      pts, scale, cross_validated ? gcv_lambda(pts, scale, kRimSplineLambda) : kRimSplineLambda);
 }
 
 ThinPlateSpline fit_rim_spline(std::span<const Vec3f> local, std::span<const Vec3f> normals,
@@ -102,8 +107,7 @@ ThinPlateSpline fit_rim_spline(std::span<const Vec3f> local, std::span<const Vec
     if (flat_tree.nearest(at).sq_distance < clearance * clearance) continue;
     pts.emplace_back(p.x() + dx, p.y() + dy, p.z() - (n.x() * dx + n.y() * dy) / n.z());
   }
-  constexpr double kLambda = 1e-4;  // nearly interpolating, as fit_spline
-  return ThinPlateSpline(pts, scale, kLambda);
+  return ThinPlateSpline(pts, scale, kRimSplineLambda);
 }
 
 std::vector<Index> HoleSetup::near_rim_indices(std::span<const Vec3f> world) const {
@@ -114,8 +118,7 @@ std::vector<Index> HoleSetup::near_rim_indices(std::span<const Vec3f> world) con
   // Too few near the rim (a sparse rim): the whole band rather than a degenerate fit.
   if (out.size() < 12) {
     out.resize(world.size());
-    for (std::size_t i = 0; i < world.size(); ++i)
-      out[i] = Index(i);
+    std::iota(out.begin(), out.end(), Index(0));
   }
   return out;
 }
@@ -205,12 +208,10 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   const float sb = options.spline_band_spacings;
   const float unit = std::max(s.spacing, h.sample_spacing);
   h.spline_reach = sb > 0 ? sb * unit : std::numeric_limits<float>::infinity();
-  std::vector<Vec3f> fit_local, fit_normals;
-  for (Index i : h.near_rim_indices(h.band_pos)) {
+  const std::vector<Index> fit = h.near_rim_indices(h.band_pos);
+  std::vector<Vec3f> fit_local;
+  for (Index i : fit)
     fit_local.push_back(h.band_local[i]);
-    const Vec3f& n = h.band_nrm[i];
-    fit_normals.emplace_back(n.dot(h.frame.u), n.dot(h.frame.v), n.dot(h.frame.w));
-  }
   h.spline = fit_spline(fit_local, options.max_spline_points, h.band_outer, false);
   // With the input's own normals, the smooth fill also fits the band's slopes (FillOptions::
   // rim_slope_spacings; docs/fill.md "Session 5: shape under domes"): the heights of a band 3
@@ -221,9 +222,15 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   // (FillChoice.AdjustmentChangesTheFill), and slopes in the copy's spline too made the Kinect
   // scan's copies worse (docs/fill.md).
   h.slope_spline.reset();
-  if (s.measured_normals && options.rim_slope_spacings > 0)
+  if (s.measured_normals && options.rim_slope_spacings > 0) {
+    std::vector<Vec3f> fit_normals;
+    for (Index i : fit) {
+      const Vec3f& n = h.band_nrm[i];
+      fit_normals.emplace_back(n.dot(h.frame.u), n.dot(h.frame.v), n.dot(h.frame.w));
+    }
     h.slope_spline = fit_rim_spline(fit_local, fit_normals, options.max_spline_points, h.band_outer,
                                     options.rim_slope_spacings * unit);
+  }
   // No sample lies farther from the centre than the farthest rim point: where the sheet curves
   // away from the plane, the outline's sectors can open wider than the hole.
   h.samples.clear();

@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
-#include <random>
 
 #include <gtest/gtest.h>
 
@@ -32,15 +30,10 @@ float bump(float x, float y) {
 }
 
 /// The bump on a 61 × 61 unit grid with exact normals, its heights with Gaussian noise of
-/// deviation 0.3 spacing (Box–Muller on a seeded mt19937: the same on every standard library),
-/// and the summit punched out.
+/// deviation 0.3 spacing, and the summit punched out.
 Punched noisy_bump(unsigned seed) {
   PointCloud c = test::sample_height_field(61, 61, 1.f, bump);
-  std::mt19937 rng(seed);
-  const auto uniform = [&] { return (float(rng()) + 0.5f) / 4294967296.f; };
-  for (Vec3f& p : c.positions)
-    p.z() += 0.3f * std::sqrt(-2 * std::log(uniform())) *
-             std::cos(2 * std::numbers::pi_v<float> * uniform());
+  test::add_height_noise(c, 0.3f, seed);
   return punch(c, {Eigen::Vector2f(kCenter, kCenter)}, kHoleRadius, bump);
 }
 

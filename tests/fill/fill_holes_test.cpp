@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -96,17 +95,6 @@ TEST(FillHoles, ThinPlateDisplacementKeepsTheHolesCurvature) {
   EXPECT_LT(et, 0.75f * es);
 }
 
-/// Gaussian noise of deviation `sigma` added to every height (Box–Muller on a seeded mt19937, so
-/// the same on every standard library).
-PointCloud with_height_noise(PointCloud c, float sigma, unsigned seed) {
-  std::mt19937 rng(seed);
-  const auto uniform = [&] { return (float(rng()) + 0.5f) / 4294967296.f; };
-  for (Vec3f& p : c.positions)
-    p.z() += sigma * std::sqrt(-2 * std::log(uniform())) *
-             std::cos(2 * std::numbers::pi_v<float> * uniform());
-  return c;
-}
-
 // Cross-validation smooths noise and keeps shape: a smooth bowl sampled on a ring (the rim
 // band's shape), with and without noise; the spline is scored inside the ring, where it
 // extrapolates as the hole's surface does.
@@ -120,7 +108,8 @@ TEST(ThinPlateSpline, CrossValidatedSmoothingFollowsTheNoise) {
       if (r >= 6.f && r < 10.f) ring.positions.emplace_back(float(i), float(j), bowl(i, j));
     }
   clean = ring.positions;
-  noisy = with_height_noise(ring, 0.3f, 11).positions;
+  test::add_height_noise(ring, 0.3f, 11);
+  noisy = ring.positions;
   const auto inner_error = [&](const ThinPlateSpline& t) {
     double sum = 0;
     int n = 0;

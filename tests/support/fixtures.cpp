@@ -82,6 +82,16 @@ void add_gaussian_noise(PointCloud& cloud, float sigma, std::uint32_t seed) {
     p += Vec3f(noise(rng), noise(rng), noise(rng));
 }
 
+void add_height_noise(PointCloud& cloud, float sigma, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  const auto uniform = [&] { return (float(rng()) + 0.5f) / 4294967296.f; };
+  for (Vec3f& p : cloud.positions) {
+    const float radius = std::sqrt(-2 * std::log(uniform()));
+    const float angle = 2 * std::numbers::pi_v<float> * uniform();
+    p.z() += sigma * radius * std::cos(angle);
+  }
+}
+
 std::vector<Index> add_uniform_outliers(PointCloud& cloud, std::size_t count, float margin,
                                         std::uint32_t seed) {
   const auto box = bounding_box(cloud);

@@ -31,6 +31,11 @@ PointCloud punch_ball_hole(PointCloud& cloud, const Vec3f& center, float radius)
 /// Adds isotropic Gaussian noise of standard deviation `sigma` to every position.
 void add_gaussian_noise(PointCloud& cloud, float sigma, std::uint32_t seed);
 
+/// Adds Gaussian noise of standard deviation `sigma` to every height (z), normals unchanged.
+/// Box–Muller on a seeded mt19937 with the two draws sequenced, so the same on every standard
+/// library (std::normal_distribution is not).
+void add_height_noise(PointCloud& cloud, float sigma, std::uint32_t seed);
+
 /// Appends `count` uniform random points in the cloud's bounding box grown by `margin`.
 /// Returns their indices.
 std::vector<Index> add_uniform_outliers(PointCloud& cloud, std::size_t count, float margin,
