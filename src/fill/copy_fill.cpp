@@ -92,6 +92,29 @@ void thin_plate_displace(const HoleSetup& h, std::vector<Vec3f>& pts,
   }
 }
 
+/// Blends the covered samples within `width` of the rim (radially, in the hole's plane) from the
+/// copy's height and normal into the hole's smooth surface, by a smoothstep of the depth. The
+/// Dirichlet values fix the copied band onto the rim band, but the copied detail one or two
+/// spacings inside it belongs to the source and steps against the rim's own; the smooth surface
+/// is fitted to the rim band and meets it as the input does (docs/fill.md "Session 6").
+void feather_into_rim(const HoleSetup& h, float width, std::vector<SampleValue>& values) {
+  if (!(width > 0)) return;
+  for (std::size_t k = 0; k < h.samples.size(); ++k) {
+    SampleValue& v = values[k];
+    if (!v.covered) continue;
+    const float x = h.samples[k].x(), y = h.samples[k].y();
+    const float depth = h.outline->radius(x, y) - std::hypot(x, y);
+    const float t = std::clamp(depth / width, 0.f, 1.f);
+    const float w = t * t * (3 - 2 * t);
+    if (w >= 1) continue;
+    v.h = w * v.h + (1 - w) * h.spline.height(x, y);
+    const Eigen::Vector2f g = h.spline.gradient(x, y);
+    const Vec3f smooth_normal = Vec3f(-g.x(), -g.y(), 1.f).normalized();
+    const Vec3f n = w * v.normal + (1 - w) * smooth_normal;
+    v.normal = n.squaredNorm() > 0 ? Vec3f(n.normalized()) : smooth_normal;
+  }
+}
+
 constexpr int kBandSectors = 24, kMinBandSectors = 18;
 
 /// In how many of kBandSectors directions around the hole's centre (in its plane) the copy's band
@@ -185,6 +208,11 @@ bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedP
   } else {
     interpolate(h, warp.positions, nrm, warped_colors, values);
   }
+  // At most a quarter of the hole's radius: a small hole is mostly rim, and blending it all
+  // would replace the copy by the smooth surface.
+  const float radius = h.hole->radius > 0 ? h.hole->radius : h.r_max;
+  feather_into_rim(h, std::min(options.seam_feather_spacings * h.sample_spacing, 0.25f * radius),
+                   values);
   return true;
 }
 

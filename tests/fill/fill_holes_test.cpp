@@ -196,6 +196,57 @@ TEST(FillHoles, CopyWhoseBandDoesNotSurroundTheHoleFallsBackToSmooth) {
   EXPECT_GT(rh.added.size(), 50u);
 }
 
+// A copy of relief glued into a flat part (the relief fades out for x > 50): the warp pins the
+// copied band onto the flat rim band, but without the seam blend the relief just inside it meets
+// the rim with a step (FillOptions::seam_feather_spacings, docs/fill.md "Session 6"). With it the
+// new points next to the rim lie on the rim's surface, and the middle keeps the copied relief.
+TEST(FillHoles, CopiedDetailIsBlendedIntoTheRimNotStepped) {
+  const auto fading = [](float x, float y) {
+    const float t = std::clamp((60.f - x) / 10.f, 0.f, 1.f);
+    return relief(x, y) * t * t * (3 - 2 * t);
+  };
+  const Eigen::Vector2f c(76.f, 40.f);
+  const float radius = 9.f;
+  const Punched p = punch(test::sample_height_field(96, 80, 1.f, fading), {c}, radius, fading);
+  HoleChoice choice;
+  for (Index i = 0; i < p.cloud.size(); ++i)
+    if (std::hypot(p.cloud.positions[i].x() - 26.f, p.cloud.positions[i].y() - 47.f) < 14.f)
+      choice.geometry.source_region.push_back(i);
+  FillOptions blended, stepped;
+  blended.choices = stepped.choices = {choice};
+  stepped.seam_feather_spacings = 0;
+  const FillResult rb = fill_holes(p.cloud, p.holes, blended);
+  const FillResult rs = fill_holes(p.cloud, p.holes, stepped);
+  ASSERT_EQ(rb.holes[0].method, FillMethod::Context) << rb.holes[0].reason;
+  ASSERT_EQ(rs.holes[0].method, FillMethod::Context) << rs.holes[0].reason;
+  // Mean |height| off the flat rim surface of the new points within a spacing of the rim, and
+  // the spread of heights of those more than 4 spacings inside it.
+  const auto rim_step = [&](const PointCloud& added) {
+    double sum = 0;
+    int count = 0;
+    for (const Vec3f& q : added.positions)
+      if (std::hypot(q.x() - c.x(), q.y() - c.y()) > radius - 1.f) sum += std::abs(q.z()), ++count;
+    return count ? float(sum / count) : 0.f;
+  };
+  const auto middle_relief = [&](const PointCloud& added) {
+    double sum = 0, sum2 = 0;
+    int count = 0;
+    for (const Vec3f& q : added.positions)
+      if (std::hypot(q.x() - c.x(), q.y() - c.y()) < radius - 4.f)
+        sum += q.z(), sum2 += double(q.z()) * q.z(), ++count;
+    return count > 1 ? float(std::sqrt(std::max(0.0, sum2 / count - sum * sum / count / count)))
+                     : 0.f;
+  };
+  const float step_b = rim_step(rb.added), step_s = rim_step(rs.added);
+  const float relief_b = middle_relief(rb.added), relief_s = middle_relief(rs.added);
+  std::cout << "copied relief in a flat hole: mean |z| within 1 of the rim " << step_b
+            << " blended, " << step_s << " not; height spread in the middle " << relief_b << ", "
+            << relief_s << '\n';
+  EXPECT_LT(step_b, 0.5f * step_s);
+  EXPECT_GT(relief_s, 0.2f);  // the copy brought relief into the hole
+  EXPECT_NEAR(relief_b, relief_s, 0.1f * relief_s);
+}
+
 TEST(FillHoles, NewPointsAtRimDensityAndOffExistingPoints) {
   const Punched p = relief_scene({{46.f, 47.f}});
   for (FillMethod m : {FillMethod::Context, FillMethod::Smooth}) {

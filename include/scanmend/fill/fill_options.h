@@ -72,6 +72,13 @@ struct FillOptions {
   /// domes"). Estimated normals are never used so: they add no information to the heights they
   /// come from. 0: heights only.
   float rim_slope_spacings = 0.5f;
+  /// A copy's heights are blended into the hole's smooth surface (`spline`, fitted to the rim
+  /// band) over this many rim spacings inside the rim (smoothstep weight): the warp pins the
+  /// copy's band, not the copied detail just inside it, which otherwise meets the rim with a
+  /// step twice the input's own (bunny, two-sided seam 0.095 against 0.054 s; docs/fill.md
+  /// "Session 6: the seam"). Deeper inside, the copy is kept as it is. The blend is at most a
+  /// quarter of the hole's radius wide. 0: no blend.
+  float seam_feather_spacings = 3.0f;
   /// The copy's thin-plate surface (GeometryWarp::ThinPlate) is smoothed by the λ of least
   /// generalized cross-validation score, so the noise of the copied band does not enter the
   /// displacement T_hole − T_copy; false: nearly interpolating, like the hole's (docs/fill.md).
