@@ -176,6 +176,9 @@ Handler add_fill_command(CLI::App& app, Session& session) {
   sub->add_option("--rounds", o.cover_rounds,
                   "Fill rounds per hole: later rounds fill what earlier ones left open")
       ->check(CLI::Range(1, 10));
+  sub->add_option("--seam-feather", o.seam_feather_spacings,
+                  "Blend copies into the rim's smooth surface over this many rim spacings (0: off)")
+      ->check(CLI::Range(0.0f, 100.0f));
   sub->add_option("--top", o.candidates.top, "Candidates kept per channel in the report")
       ->check(CLI::PositiveNumber);
   return [args, &session] { return run_fill(*args, session); };

@@ -73,6 +73,11 @@ TEST(Cli, UsageErrorsExitWithOne) {
   EXPECT_EQ(
       run_cli("render " + sample() + " -o " + (dir / "x.png").string() + " --size 12xq", dir).code,
       1);
+  EXPECT_EQ(
+      run_cli("fill " + sample() + " -o " + (dir / "x.ply").string() + " --seam-feather -1", dir)
+          .code,
+      1);
+  EXPECT_FALSE(fs::exists(dir / "x.ply"));
 }
 
 TEST(Cli, BadInputExitsWithTwoAndOneLine) {
