@@ -329,6 +329,9 @@ DetectOptions options_from_env() {
   if (const char* v = std::getenv("DETECT_SHIFT")) o.fan_centroid_shift = std::stof(v);
   if (const char* v = std::getenv("DETECT_PROBE")) o.fan_probe_spacings = std::stof(v);
   if (const char* v = std::getenv("DETECT_CLEAR")) o.fan_probe_clearance = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NPROBE")) o.fan_narrow_probe_spacings = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NCLEAR")) o.fan_narrow_probe_clearance = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NFACE")) o.fan_narrow_facing_deg = std::stof(v);
   if (const char* v = std::getenv("DETECT_CURVES")) o.rim_curve_holes = std::stoi(v) != 0;
   if (const char* v = std::getenv("DETECT_INWARD")) o.min_inward_fraction = std::stof(v);
   if (const char* v = std::getenv("DETECT_PAR")) o.min_rim_parallel = std::stof(v);

@@ -98,6 +98,9 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   fan_options.min_centroid_shift = options.fan_centroid_shift;
   fan_options.probe_distance = options.fan_probe_spacings * spacing.median_kth;
   fan_options.probe_clearance = options.fan_probe_clearance;
+  fan_options.narrow_probe_distance = options.fan_narrow_probe_spacings * spacing.median_kth;
+  fan_options.narrow_probe_clearance = options.fan_narrow_probe_clearance;
+  fan_options.narrow_facing_deg = options.fan_narrow_facing_deg;
   const OpenFanResult fan = open_fan_test(pts, tree, graph, {}, fan_options);
   diag.boundary_points = fan.boundary_points.size();
   // The graph's distances are needed from here on only as each point's local spacing: keep
@@ -324,13 +327,17 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       }
     // The rim's boundary points plus the boundary points within `r_grow` of them (the
     // membrane's cells need not reach every rim point's Voronoi region), then the §5.4 curve
-    // separation: only curves of real size are kept, which drops isolated noise points.
+    // separation: only curves of real size are kept, which drops isolated noise points. Points
+    // flagged by the narrow-gap probe alone are not gathered this way (they are rim points
+    // when a membrane's cells reach them): near a wide hole's coarse rim they are the far
+    // sides of small notches, 2–3 spacings behind it (rocker_arm_holes' boundary precision
+    // 0.951 → 0.918 when they were, docs/detect.md, session 6).
     auto grown = [&](float r_grow) {
       std::vector<Index> out = rim;
       for (const Index p : rim) {
         tree.radius(pts[p], r_grow, found);
         for (const Neighbor& nb : found)
-          if (fan.boundary[nb.index]) out.push_back(nb.index);
+          if (fan.boundary[nb.index] && !fan.narrow[nb.index]) out.push_back(nb.index);
       }
       std::sort(out.begin(), out.end());
       out.erase(std::unique(out.begin(), out.end()), out.end());

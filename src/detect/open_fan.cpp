@@ -106,6 +106,14 @@ OpenFanResult open_fan_impl(std::span<const Vec3f> points, const KdTree* tree,
   result.normals.assign(n, Vec3f(0, 0, 1));
   result.gap_direction.assign(n, Vec3f(1, 0, 0));
   result.boundary.assign(n, 0);
+  result.narrow.assign(n, 0);
+  // Points passing the angle and half-disc criteria whose long probe landed on a sample: the
+  // candidates of the narrow-gap probe, decided once every point's own gap is known.
+  const bool narrow_probe = tree && options.probe_distance > 0 &&
+                            options.narrow_probe_distance > 0 &&
+                            options.narrow_probe_distance < options.probe_distance;
+  std::vector<char> fan_open(narrow_probe ? n : 0, 0);
+  std::vector<Index> blocker(narrow_probe ? n : 0, 0);
   const std::size_t k = std::min(options.k, graph.k);
   const float threshold = options.gap_angle_deg * std::numbers::pi_v<float> / 180.0f;
   const std::size_t count = subset.empty() ? n : subset.size();
@@ -135,12 +143,45 @@ OpenFanResult open_fan_impl(std::span<const Vec3f> points, const KdTree* tree,
       result.centroid_shift[i] = shift;
       result.gap_direction[i] = bisector;
       bool open = gap > threshold && shift >= options.min_centroid_shift;
+      if (narrow_probe) fan_open[i] = open ? 1 : 0;
       if (open && tree && options.probe_distance > 0) {
         const Vec3f q = points[i] + options.probe_distance * bisector;
         const float clear = options.probe_clearance * options.probe_distance;
-        open = tree->nearest(q).sq_distance >= clear * clear;
+        const Neighbor nearest = tree->nearest(q);
+        open = nearest.sq_distance >= clear * clear;
+        if (narrow_probe) blocker[i] = nearest.index;
       }
       result.boundary[i] = open ? 1 : 0;
+    }
+  }
+  if (narrow_probe) {
+    // The narrow-gap probe (§4's open fan, after Bendels et al.'s empty-gap criterion): a probe
+    // of length d and clearance c d only passes across a gap of half-width ≥ d (1 + c) / 2, 2.4
+    // spacings for the long probe, and a slit is narrow one way only. A shorter probe alone
+    // flags the uneven sampling the long one was made to ignore (probe 2 s6 alone: 2 false
+    // holes on the complete rocker arm, docs/detect.md); so the far side must see the same
+    // gap: the sample that blocked the long probe passes the angle and half-disc criteria with
+    // its widest gap facing back, and the space between the two is empty across.
+    const float ds = options.narrow_probe_distance;
+    const float cs = options.narrow_probe_clearance;
+    const float facing = std::cos(options.narrow_facing_deg * std::numbers::pi_v<float> / 180.0f);
+#pragma omp parallel for schedule(dynamic, 1024)
+    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(count); ++t) {
+      const Index i = subset.empty() ? Index(t) : subset[std::size_t(t)];
+      if (!fan_open[i] || result.boundary[i]) continue;
+      const Vec3f& b = result.gap_direction[i];
+      if (tree->nearest(points[i] + ds * b).sq_distance < cs * ds * cs * ds) continue;
+      const Index o = blocker[i];
+      if (o == i || !fan_open[o]) continue;
+      const Vec3f across = points[o] - points[i];
+      const float width = across.norm();
+      if (!(width > 0)) continue;
+      if (b.dot(across) < facing * width || -result.gap_direction[o].dot(across) < facing * width)
+        continue;
+      const float half = 0.5f * width;
+      if (tree->nearest(points[i] + 0.5f * across).sq_distance < cs * half * cs * half) continue;
+      result.boundary[i] = 1;
+      result.narrow[i] = 1;
     }
   }
   for (std::size_t i = 0; i < n; ++i)

@@ -115,6 +115,69 @@ TEST(OpenFan, EmptyGapProbeIgnoresDensityStepsKeepsTrueEdges) {
   EXPECT_EQ(edges_hit, edges);
 }
 
+// A slit narrow one way only (session 6): a plane on a 0.01 grid (s6 = 0.0141) with the rows
+// |y| ≤ 0.02, |x| ≤ 0.08 removed, so the long sides' rims (y = ±0.03) are 0.06 apart: a
+// half-width of 2.1 s6, below the 2.4 s6 the long probe (3 s6, clearance 0.6) needs and above
+// the 1.6 s6 of the narrow one (2 s6, 0.6). The long probe lands 0.018 from the far rim; the
+// narrow-gap probe finds the far rim point facing back and the slit empty across.
+TEST(OpenFan, NarrowGapProbeFlagsTheLongSidesOfASlit) {
+  std::vector<Vec3f> pts;
+  for (int j = -25; j <= 25; ++j)
+    for (int i = -25; i <= 25; ++i)
+      if (std::abs(j) > 2 || std::abs(i) > 8)
+        pts.emplace_back(0.01f * float(i), 0.01f * float(j), 0.0f);
+  const KdTree tree(pts);
+  const KnnGraph graph = build_knn_graph(tree, 16);
+  const float s6 = std::sqrt(2.0f) * 0.01f;
+  OpenFanOptions long_only;
+  long_only.probe_distance = 3 * s6;
+  OpenFanOptions narrow = long_only;
+  narrow.narrow_probe_distance = 2 * s6;
+  const OpenFanResult a = open_fan_test(pts, tree, graph, {}, long_only);
+  const OpenFanResult b = open_fan_test(pts, tree, graph, {}, narrow);
+  std::size_t sides = 0, sides_long = 0, sides_narrow = 0, inner = 0, inner_hit = 0;
+  for (std::size_t t = 0; t < pts.size(); ++t) {
+    const Vec3f& p = pts[t];
+    if (std::abs(std::abs(p.y()) - 0.03f) < 1e-4f && std::abs(p.x()) < 0.065f) {
+      ++sides;
+      sides_long += a.boundary[t];
+      sides_narrow += b.boundary[t];
+      EXPECT_EQ(b.narrow[t], b.boundary[t] && !a.boundary[t]);
+    } else if ((std::abs(p.y()) > 0.05f || std::abs(p.x()) > 0.11f) && std::abs(p.x()) < 0.22f &&
+               std::abs(p.y()) < 0.22f) {
+      ++inner;  // neither on the slit's rim nor on the patch's edge
+      inner_hit += b.boundary[t];
+    }
+  }
+  EXPECT_EQ(sides, 26u);
+  EXPECT_EQ(sides_long, 0u);  // the miss being fixed
+  EXPECT_EQ(sides_narrow, sides);
+  EXPECT_GT(inner, 1000u);
+  EXPECT_EQ(inner_hit, 0u);
+}
+
+// The narrow-gap probe keeps ignoring density steps: the fine side's blocking samples are not
+// open towards it (the same uneven plane as EmptyGapProbeIgnoresDensityStepsKeepsTrueEdges).
+TEST(OpenFan, NarrowGapProbeIgnoresDensitySteps) {
+  std::vector<Vec3f> pts;
+  for (int j = 0; j <= 100; ++j)
+    for (int i = 0; i <= 50; ++i)
+      pts.emplace_back(-0.5f + 0.01f * float(i), -0.5f + 0.01f * float(j), 0.0f);
+  for (int j = 0; j <= 33; ++j)
+    for (int i = 0; i <= 15; ++i)
+      pts.emplace_back(0.03f + 0.03f * float(i), -0.495f + 0.03f * float(j), 0.0f);
+  const KdTree tree(pts);
+  const KnnGraph graph = build_knn_graph(tree, 16);
+  OpenFanOptions probe;
+  probe.probe_distance = 0.04f;
+  probe.narrow_probe_distance = 0.027f;
+  const OpenFanResult b = open_fan_test(pts, tree, graph, {}, probe);
+  std::size_t step = 0;
+  for (std::size_t t = 0; t < pts.size(); ++t)
+    if (std::abs(pts[t].y()) <= 0.4f && std::abs(pts[t].x()) < 0.05f) step += b.boundary[t];
+  EXPECT_EQ(step, 0u);
+}
+
 TEST(OpenFan, CentroidShiftOfAHalfDiscIsLargeOfAFullDiscNone) {
   std::vector<Vec3f> full, half;
   for (int j = -10; j <= 10; ++j)

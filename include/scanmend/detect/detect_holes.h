@@ -39,6 +39,11 @@ struct DetectOptions {
   /// fewer points but loses the noisy rims of small holes.
   float fan_probe_spacings = 3.0f;
   float fan_probe_clearance = 0.6f;  ///< OpenFanOptions::probe_clearance
+  /// Narrow-gap probe of the boundary test (OpenFanOptions::narrow_probe_distance), in
+  /// spacings; 0 disables it.
+  float fan_narrow_probe_spacings = 2.0f;
+  float fan_narrow_probe_clearance = 0.6f;  ///< OpenFanOptions::narrow_probe_clearance
+  float fan_narrow_facing_deg = 45.0f;      ///< OpenFanOptions::narrow_facing_deg
   /// Holes wider than this radius (world units) are not looked for; the grid's band around the
   /// surface is sized from it (inf: the band is max_band_cells wide).
   float max_hole_radius = std::numeric_limits<float>::infinity();

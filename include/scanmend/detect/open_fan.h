@@ -35,6 +35,17 @@ struct OpenFanOptions {
   /// just beyond them. World units; 0 disables the probe. detect_holes sets 3 × its spacing.
   float probe_distance = 0.0f;
   float probe_clearance = 0.6f;  ///< see probe_distance
+  /// Narrow-gap probe (with the KdTree overload, when > 0 and below probe_distance): a point
+  /// whose angle and half-disc criteria pass but whose probe at probe_distance lands on a
+  /// sample is still a boundary point when the gap is a narrow one seen from both sides: the
+  /// probe at this shorter distance is clear by narrow_probe_clearance × it, the sample that
+  /// blocked the long probe (the far side of the gap) passes the angle and half-disc criteria
+  /// itself with its widest gap facing back (within narrow_facing_deg), and the midpoint between
+  /// the two is clear by narrow_probe_clearance × half their distance (the gap is empty across).
+  /// A probe of length d and clearance c only passes across a gap of half-width ≥ d (1 + c) / 2.
+  float narrow_probe_distance = 0.0f;
+  float narrow_probe_clearance = 0.6f;  ///< see narrow_probe_distance
+  float narrow_facing_deg = 45.0f;      ///< see narrow_probe_distance
 };
 
 /// Per-point result of the test.
@@ -46,7 +57,9 @@ struct OpenFanResult {
   std::vector<Vec3f> normals;  ///< #P unoriented PCA tangent-plane normals (unit)
   /// #P unit tangent direction halving each tested point's widest gap (towards the open side)
   std::vector<Vec3f> gap_direction;
-  std::vector<char> boundary;          ///< #P 1 when the point is a boundary point, else 0
+  std::vector<char> boundary;  ///< #P 1 when the point is a boundary point, else 0
+  /// #P 1 for the boundary points accepted by the narrow-gap probe only (not by the long one)
+  std::vector<char> narrow;
   std::vector<Index> boundary_points;  ///< the boundary points, increasing
 };
 
