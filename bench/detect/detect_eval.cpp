@@ -343,6 +343,9 @@ DetectOptions options_from_env() {
   if (const char* v = std::getenv("DETECT_CELL")) o.cell_factor = std::stof(v);
   if (const char* v = std::getenv("DETECT_COVER")) o.min_rim_coverage = std::stof(v);
   if (const char* v = std::getenv("DETECT_CCOVER")) o.min_curve_coverage = std::stof(v);
+  if (const char* v = std::getenv("DETECT_LCOVER")) o.min_curve_loop_coverage = std::stof(v);
+  if (const char* v = std::getenv("DETECT_LSTEP")) o.curve_loop_step = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NFRAC")) o.max_curve_narrow_fraction = std::stof(v);
   if (const char* v = std::getenv("DETECT_GROW")) o.hole_rim_grow_spacings = std::stof(v);
   if (const char* v = std::getenv("DETECT_FAR")) o.connect_far_space = std::stoi(v) != 0;
   if (const char* v = std::getenv("DETECT_TWO")) o.require_two_sides = std::stoi(v) != 0;

@@ -36,6 +36,19 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
     for (const Index p : curve)
       if (!in_hole[p]) boundary.push_back(p);
     if (boundary.size() < options.min_hole_points) continue;
+    // Narrow-gap points (open_fan.h) complete a rim the long probe flags in part; a curve made
+    // mostly of them is a gap of the sampling itself, which the vrip dragon has in numbers
+    // (measured: the punched holes they helped find hold 4 %–15 % of them, the dragon's two
+    // false rims 47 % and 94 %).
+    {
+      std::size_t narrow = 0;
+      for (const Index p : boundary)
+        narrow += fan.narrow[p] ? 1 : 0;
+      if (double(narrow) > options.max_curve_narrow_fraction * double(boundary.size())) {
+        ++diag.rejected_curves;
+        continue;
+      }
+    }
     // The tests, each a property of a gap in one sheet of the surface:
     // - its rim's open fans face the centre (an open scan's outer border faces away);
     // - its rim lies in the sheet (tangent planes agree with the curve's plane; a ring of
@@ -55,7 +68,7 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
       float mean_radius = 0;
       RimCurveEvidence ev;
     };
-    auto classify = [&](const std::vector<Index>& rim) {
+    auto classify = [&](const std::vector<Index>& rim, bool loop_order) {
       Verdict v;
       v.fit = fit_plane(pts, rim);
       double radius = 0;
@@ -71,15 +84,27 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
       v.mean_radius = float(radius / double(rim.size()));
       if (!(v.mean_radius > 0) || v.mean_radius > options.max_hole_radius) return v;
       v.ev = rim_curve_evidence(pts, tree, graph, local6, fan, rim, v.fit, spacing, found);
+      // The rim goes around: 36 sectors about the centre, or (session 6) its own loop order,
+      // which a sparse rim of n < 36 flagged points can fill (punched holes of bunny_closed and
+      // armadillo with rims of 18–22 points: sectors 0.44–0.56, loop 1.00). Not on the second
+      // try: a spur-trimmed curve's loop closes over what the trim cut (a false hole on the
+      // Kinect frame's sparse background, loop 0.71 → 1.00 after the trim).
+      bool around = v.ev.coverage >= options.min_curve_coverage;
+      if (!around && loop_order && options.min_curve_loop_coverage > 0) {
+        PlaneFit cfit = v.fit;
+        cfit.center = v.ev.centre;
+        around = loop_coverage(pts, rim, cfit, options.curve_loop_step * v.ev.rim_spacing) >=
+                 options.min_curve_loop_coverage;
+      }
       v.sheet = double(inward) >= options.min_inward_fraction * double(rim.size()) &&
-                parallel >= options.min_rim_parallel && v.ev.coverage >= options.min_curve_coverage;
+                parallel >= options.min_rim_parallel && around;
       v.empty = v.ev.centre_gap >= options.min_curve_empty_ratio * v.mean_radius;
       v.gap = v.ev.interior <= options.max_interior_samples &&
               v.mean_radius >= options.min_gap_spacings * v.ev.rim_spacing &&
               v.ev.spacing_ratio <= options.max_rim_spacing_ratio;
       return v;
     };
-    Verdict verdict = classify(boundary);
+    Verdict verdict = classify(boundary, true);
     bool accept = verdict.sheet && verdict.empty && verdict.gap;
     if (!accept && verdict.empty && verdict.gap && options.curve_spur_spacings > 0) {
       // Second chance without spurs, for a curve that bounds an empty, wide gap but fails the
@@ -93,7 +118,7 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
       std::vector<Index> trimmed = trim_to_inner_rim(
           pts, boundary, cfit, options.curve_spur_spacings * verdict.ev.rim_spacing);
       if (trimmed.size() >= options.min_hole_points && trimmed.size() < boundary.size()) {
-        Verdict inner = classify(trimmed);
+        Verdict inner = classify(trimmed, false);
         accept = inner.sheet && inner.empty;
         if (accept) boundary = std::move(trimmed), verdict = std::move(inner);
       }

@@ -47,6 +47,32 @@ float angular_coverage(std::span<const Vec3f> pts, std::span<const Index> ids,
   return float(std::count(hit, hit + sectors, 1)) / float(sectors);
 }
 
+float loop_coverage(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit,
+                    float max_step) {
+  if (ids.size() < 3) return 0.0f;
+  struct Corner {
+    float angle, x, y;
+  };
+  std::vector<Corner> ring;
+  ring.reserve(ids.size());
+  for (const Index i : ids) {
+    const Vec3f d = pts[i] - fit.center;
+    const float x = d.dot(fit.u), y = d.dot(fit.v);
+    ring.push_back({std::atan2(y, x), x, y});
+  }
+  std::sort(ring.begin(), ring.end(),
+            [](const Corner& a, const Corner& b) { return a.angle < b.angle; });
+  double length = 0, covered = 0;
+  for (std::size_t j = 0; j < ring.size(); ++j) {
+    const Corner& a = ring[j];
+    const Corner& b = ring[(j + 1) % ring.size()];
+    const double side = std::hypot(double(b.x - a.x), double(b.y - a.y));
+    length += side;
+    if (side <= max_step) covered += side;
+  }
+  return length > 0 ? float(covered / length) : 0.0f;
+}
+
 int sector_of(float a) {
   return std::clamp(int((a + std::numbers::pi_v<float>) / (2 * std::numbers::pi_v<float>)*36), 0,
                     35);

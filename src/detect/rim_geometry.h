@@ -25,6 +25,14 @@ PlaneFit fit_plane(std::span<const Vec3f> pts, std::span<const Index> ids);
 // Fraction of 36 angular sectors around `fit.center` in the fitted plane holding a point.
 float angular_coverage(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit);
 
+// Fraction of a rim's length covered by its points in their own loop order: the points ordered
+// by angle about `fit.center` in the plane make a closed polygon, and its sides longer than
+// `max_step` are stretches with no rim point. Unlike the 36 sectors about the centre, which a
+// rim of n points fills at most n of, this does not undercount sparse rims, and an elongated
+// rim's ends weigh by their length, not by the angle they subtend.
+float loop_coverage(std::span<const Vec3f> pts, std::span<const Index> ids, const PlaneFit& fit,
+                    float max_step);
+
 // The one of 36 angular sectors holding angle `a` (radians, −π..π).
 int sector_of(float a);
 

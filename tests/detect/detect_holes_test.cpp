@@ -111,6 +111,35 @@ TEST(DetectHoles, TorusWithAPunchedHole) {
   EXPECT_EQ(match(r, c, 0.2f), 0);
 }
 
+// Small holes on the sphere (radius 4 and 4.5 Fibonacci spacings, too shallow for a
+// membrane): their rim curves hold 18–25 flagged points, which fill under 60 % of the 36
+// sectors about the centre but close in their own loop order (session 6). Measured: the
+// sector coverage alone misses 4 of these 12, the loop coverage finds all 12, and nothing else
+// is reported (nor on the complete sphere, CompleteSphereHasNoHoles).
+TEST(DetectHoles, SparseRimOfASmallHoleClosesInLoopOrder) {
+  const std::size_t n = 8000;
+  const float s = std::sqrt(4.0f * 3.14159f / float(n));  // Fibonacci spacing
+  DetectOptions sectors_only;
+  sectors_only.min_curve_loop_coverage = 0;
+  int missed_by_sectors = 0;
+  for (const float radius : {4.0f * s, 4.5f * s})
+    for (const float noise : {0.0f, 0.3f})
+      for (const std::uint32_t seed : {1u, 2u, 3u}) {
+        PointCloud sphere = test::sample_sphere(n);
+        const float t = float(seed);
+        const Vec3f c = Vec3f(std::cos(t), std::sin(t), 0.3f * t - 0.6f).normalized();
+        punch_ball_hole(sphere, c, radius);
+        if (noise > 0) add_gaussian_noise(sphere, noise * s, seed + 10u);
+        const auto r = detect_holes(sphere);
+        ASSERT_EQ(r.holes.size(), 1u) << radius / s << " " << noise << " " << seed;
+        EXPECT_EQ(match(r, c, radius), 0);
+        const auto before = detect_holes(sphere, sectors_only);
+        EXPECT_LE(before.holes.size(), 1u);
+        if (match(before, c, radius) < 0) ++missed_by_sectors;
+      }
+  EXPECT_EQ(missed_by_sectors, 4);  // what the loop order fixes
+}
+
 TEST(DetectHoles, HoleWhoseMembraneLeavesTheBandIsStillAHole) {
   // A closed surface has no border: a hole whose membrane runs out of a narrow band (here 5
   // cells for a hole about 4 cells wide; on real models a large hole, or a rim next to a sharp

@@ -40,7 +40,12 @@ struct DetectOptions {
   float fan_probe_spacings = 3.0f;
   float fan_probe_clearance = 0.6f;  ///< OpenFanOptions::probe_clearance
   /// Narrow-gap probe of the boundary test (OpenFanOptions::narrow_probe_distance), in
-  /// spacings; 0 disables it.
+  /// spacings; 0 disables it. Its points serve the rim curves and the border only (no
+  /// membrane, no front, no membrane hole's boundary) and may be at most
+  /// `max_curve_narrow_fraction` of a rim curve. Measured (docs/detect.md, session 6): with
+  /// the loop coverage below, detect_eval's punched recall 0.861 / 0.861 → 0.889 / 0.861 and
+  /// one false hole fewer; 60° facing, or a minimum width across of 2.5 local spacings, did
+  /// no better.
   float fan_narrow_probe_spacings = 2.0f;
   float fan_narrow_probe_clearance = 0.6f;  ///< OpenFanOptions::narrow_probe_clearance
   float fan_narrow_facing_deg = 45.0f;      ///< OpenFanOptions::narrow_facing_deg
@@ -69,6 +74,18 @@ struct DetectOptions {
   /// The same for a rim curve (no membrane: a curve has less evidence of a gap than a
   /// membrane the fronts stopped at, and rings of 0.53 occur on the complete models).
   float min_curve_coverage = 0.6f;
+  /// Or a rim curve goes around when its points cover at least this fraction of its length in
+  /// their own loop order (the polygon through them by angle about the centre; its sides
+  /// longer than `curve_loop_step` rim spacings are uncovered); 0 disables it. A rim of n
+  /// points fills at most n of the 36 sectors. Measured (docs/detect.md, session 6): 0.95
+  /// and 0.85 find 4 more of detect_eval's punched holes (bunny_closed and armadillo, 12 / 12
+  /// each) and change nothing else; 0.75 adds 2 holes of unknown truth on the Kinect frame and
+  /// 2 on the dragon.
+  float min_curve_loop_coverage = 0.95f;
+  float curve_loop_step = 2.5f;  ///< see min_curve_loop_coverage
+  /// A rim curve is not a hole when more than this fraction of its points pass the boundary
+  /// test by the narrow-gap probe alone (fan_narrow_probe_spacings).
+  float max_curve_narrow_fraction = 1.0f / 3.0f;
   /// A membrane hole's boundary: its rim points plus the boundary points within this many
   /// spacings of them. The membrane cells' nearest samples are only part of a sparse first row;
   /// the open-fan test flags the rest of the rim a spacing or two behind. 2.5 measured better
