@@ -38,7 +38,7 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
     if (boundary.size() < options.min_hole_points) continue;
     // Narrow-gap points (open_fan.h) complete a rim the long probe flags in part; a curve made
     // mostly of them is a gap of the sampling itself, which the vrip dragon has in numbers
-    // (measured: the punched holes they helped find hold 4 %–15 % of them, the dragon's two
+    // (measured: the punched holes they helped find hold 3 %–15 % of them, the dragon's two
     // false rims 47 % and 94 %).
     {
       std::size_t narrow = 0;
