@@ -329,6 +329,9 @@ DetectOptions options_from_env() {
   if (const char* v = std::getenv("DETECT_SHIFT")) o.fan_centroid_shift = std::stof(v);
   if (const char* v = std::getenv("DETECT_PROBE")) o.fan_probe_spacings = std::stof(v);
   if (const char* v = std::getenv("DETECT_CLEAR")) o.fan_probe_clearance = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NPROBE")) o.fan_narrow_probe_spacings = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NCLEAR")) o.fan_narrow_probe_clearance = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NFACE")) o.fan_narrow_facing_deg = std::stof(v);
   if (const char* v = std::getenv("DETECT_CURVES")) o.rim_curve_holes = std::stoi(v) != 0;
   if (const char* v = std::getenv("DETECT_INWARD")) o.min_inward_fraction = std::stof(v);
   if (const char* v = std::getenv("DETECT_PAR")) o.min_rim_parallel = std::stof(v);
@@ -340,6 +343,9 @@ DetectOptions options_from_env() {
   if (const char* v = std::getenv("DETECT_CELL")) o.cell_factor = std::stof(v);
   if (const char* v = std::getenv("DETECT_COVER")) o.min_rim_coverage = std::stof(v);
   if (const char* v = std::getenv("DETECT_CCOVER")) o.min_curve_coverage = std::stof(v);
+  if (const char* v = std::getenv("DETECT_LCOVER")) o.min_curve_loop_coverage = std::stof(v);
+  if (const char* v = std::getenv("DETECT_LSTEP")) o.curve_loop_step = std::stof(v);
+  if (const char* v = std::getenv("DETECT_NFRAC")) o.max_curve_narrow_fraction = std::stof(v);
   if (const char* v = std::getenv("DETECT_GROW")) o.hole_rim_grow_spacings = std::stof(v);
   if (const char* v = std::getenv("DETECT_FAR")) o.connect_far_space = std::stoi(v) != 0;
   if (const char* v = std::getenv("DETECT_TWO")) o.require_two_sides = std::stoi(v) != 0;
