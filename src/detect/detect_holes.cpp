@@ -103,9 +103,6 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   fan_options.narrow_facing_deg = options.fan_narrow_facing_deg;
   const OpenFanResult fan = open_fan_test(pts, tree, graph, {}, fan_options);
   diag.boundary_points = fan.boundary_points.size();
-  // The graph's distances are needed from here on only as each point's local spacing: keep
-  // that and release them (#P·k floats, 256 MB on 4 M points, held through the field and the
-  // flood otherwise).
   // The boundary points the membranes, the fronts and a membrane hole's boundary are made of:
   // all but those flagged by the narrow-gap probe alone, whose gaps are narrower than the field
   // resolves (saddle < min_saddle_cells); on the dragon their membrane cells joined a true
@@ -113,9 +110,12 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   // coarse rim they are the far sides of small notches, 2–3 spacings behind it
   // (rocker_arm_holes' boundary precision 0.951 → 0.918 when the boundary took them in). They
   // serve the rim-curve pass (step 9) and the border (docs/detect.md, session 6).
-  std::vector<char> rim_flags = fan.boundary;
+  std::vector<char> long_probe_boundary = fan.boundary;
   for (std::size_t i = 0; i < n; ++i)
-    if (fan.narrow[i]) rim_flags[i] = 0;
+    if (fan.narrow[i]) long_probe_boundary[i] = 0;
+  // The graph's distances are needed from here on only as each point's local spacing: keep
+  // that and release them (#P·k floats, 256 MB on 4 M points, held through the field and the
+  // flood otherwise).
   const std::vector<float> local6 = detail::local_spacings(graph);
   std::vector<float>().swap(graph.sq_distances);
   diag.seconds_boundary = seconds_since(t0);
@@ -153,7 +153,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
 #pragma omp parallel for schedule(static, 4096)
   for (std::ptrdiff_t ci = 0; ci < std::ptrdiff_t(cells); ++ci) {
     const std::size_t c = std::size_t(ci);
-    if (grid.occupied[c] || grid.src[c] == kNoPoint || !rim_flags[grid.src[c]]) continue;
+    if (grid.occupied[c] || grid.src[c] == kNoPoint || !long_probe_boundary[grid.src[c]]) continue;
     int x, y, z;
     grid.coords(c, x, y, z);
     const Vec3f d = grid.center(x, y, z) - pts[grid.src[c]];
@@ -170,7 +170,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   t0 = Clock::now();
   if (options.progress) options.progress("flood", 0.0);
   const detail::FloodNodes nodes{grid};
-  const detail::Fronts fronts = detail::grow_fronts(grid, membrane, rim_flags, band, options, diag);
+  const detail::Fronts fronts =
+      detail::grow_fronts(grid, membrane, long_probe_boundary, band, options, diag);
   const std::vector<char>& reached = fronts.reached;
   const std::vector<std::uint32_t>& root = fronts.root;
   const std::vector<char>& is_outer = fronts.is_outer;
@@ -342,7 +343,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       for (const Index p : rim) {
         tree.radius(pts[p], r_grow, found);
         for (const Neighbor& nb : found)
-          if (rim_flags[nb.index]) out.push_back(nb.index);
+          if (long_probe_boundary[nb.index]) out.push_back(nb.index);
       }
       std::sort(out.begin(), out.end());
       out.erase(std::unique(out.begin(), out.end()), out.end());

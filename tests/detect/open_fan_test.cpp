@@ -78,12 +78,8 @@ TEST(OpenFan, AnisotropicRowsAreNotBoundaryButTheirEndsAre) {
   EXPECT_EQ(ends_hit, ends);
 }
 
-// Uneven sampling: a plane sampled 3× more finely for x ≤ 0 than for x ≥ 0.03. Along the
-// interface each side's 16 neighbours lie on the fine side, leaving a half-turn gap with a
-// shifted centroid: the angle and half-disc criteria both fire. The empty-gap probe looks past
-// the neighbours (0.04 along the gap) and finds the coarse samples there; the patch's true
-// outer edges stay boundary points.
-TEST(OpenFan, EmptyGapProbeIgnoresDensityStepsKeepsTrueEdges) {
+// A plane sampled 3× more finely for x ≤ 0 than for x ≥ 0.03 (spacings 0.01 and 0.03).
+std::vector<Vec3f> uneven_plane() {
   std::vector<Vec3f> pts;
   for (int j = 0; j <= 100; ++j)
     for (int i = 0; i <= 50; ++i)
@@ -91,6 +87,16 @@ TEST(OpenFan, EmptyGapProbeIgnoresDensityStepsKeepsTrueEdges) {
   for (int j = 0; j <= 33; ++j)
     for (int i = 0; i <= 15; ++i)
       pts.emplace_back(0.03f + 0.03f * float(i), -0.495f + 0.03f * float(j), 0.0f);
+  return pts;
+}
+
+// Uneven sampling: a plane sampled 3× more finely for x ≤ 0 than for x ≥ 0.03. Along the
+// interface each side's 16 neighbours lie on the fine side, leaving a half-turn gap with a
+// shifted centroid: the angle and half-disc criteria both fire. The empty-gap probe looks past
+// the neighbours (0.04 along the gap) and finds the coarse samples there; the patch's true
+// outer edges stay boundary points.
+TEST(OpenFan, EmptyGapProbeIgnoresDensityStepsKeepsTrueEdges) {
+  const std::vector<Vec3f> pts = uneven_plane();
   const KdTree tree(pts);
   const KnnGraph graph = build_knn_graph(tree, 16);
   OpenFanOptions probe;
@@ -159,13 +165,7 @@ TEST(OpenFan, NarrowGapProbeFlagsTheLongSidesOfASlit) {
 // The narrow-gap probe keeps ignoring density steps: the fine side's blocking samples are not
 // open towards it (the same uneven plane as EmptyGapProbeIgnoresDensityStepsKeepsTrueEdges).
 TEST(OpenFan, NarrowGapProbeIgnoresDensitySteps) {
-  std::vector<Vec3f> pts;
-  for (int j = 0; j <= 100; ++j)
-    for (int i = 0; i <= 50; ++i)
-      pts.emplace_back(-0.5f + 0.01f * float(i), -0.5f + 0.01f * float(j), 0.0f);
-  for (int j = 0; j <= 33; ++j)
-    for (int i = 0; i <= 15; ++i)
-      pts.emplace_back(0.03f + 0.03f * float(i), -0.495f + 0.03f * float(j), 0.0f);
+  const std::vector<Vec3f> pts = uneven_plane();
   const KdTree tree(pts);
   const KnnGraph graph = build_knn_graph(tree, 16);
   OpenFanOptions probe;
