@@ -179,6 +179,8 @@ Handler add_fill_command(CLI::App& app, Session& session) {
   sub->add_option("--seam-feather", o.seam_feather_spacings,
                   "Blend copies into the rim's smooth surface over this many rim spacings (0: off)")
       ->check(CLI::Range(0.0f, 100.0f));
+  sub->add_flag("--rim-spline-gcv", o.cross_validate_hole_spline,
+                "Smooth the hole's surface by cross-validation (depth cameras' quantised frames)");
   sub->add_option("--top", o.candidates.top, "Candidates kept per channel in the report")
       ->check(CLI::PositiveNumber);
   return [args, &session] { return run_fill(*args, session); };

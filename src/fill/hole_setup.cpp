@@ -212,7 +212,8 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   std::vector<Vec3f> fit_local;
   for (Index i : fit)
     fit_local.push_back(h.band_local[i]);
-  h.spline = fit_spline(fit_local, options.max_spline_points, h.band_outer, false);
+  h.spline = fit_spline(fit_local, options.max_spline_points, h.band_outer,
+                        options.cross_validate_hole_spline);
   // With the input's own normals, the smooth fill also fits the band's slopes (FillOptions::
   // rim_slope_spacings; docs/fill.md "Session 5: shape under domes"): the heights of a band 3
   // spacings wide fix the rim's slope only loosely, and the middle of a dome is an extrapolation

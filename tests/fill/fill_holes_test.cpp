@@ -247,6 +247,29 @@ TEST(FillHoles, CopiedDetailIsBlendedIntoTheRimNotStepped) {
   EXPECT_NEAR(relief_b, relief_s, 0.1f * relief_s);
 }
 
+// A depth camera's frame: a tilted plane whose heights are quantised in steps of 0.7 spacing
+// (the Kinect's depth near its holes: 0.56–1.1 spacings, docs/detect.md), a step every two
+// spacings or so. The nearly interpolating rim spline follows the steps of the rim band into
+// the hole; smoothed by cross-validation (FillOptions::cross_validate_hole_spline) it follows
+// the plane.
+TEST(FillHoles, CrossValidatedRimSplineIgnoresDepthSteps) {
+  const auto plane = [](float x, float y) { return 0.31f * x + 0.17f * y; };
+  const auto stepped = [&](float x, float y) { return 0.7f * std::round(plane(x, y) / 0.7f); };
+  Punched p = punch(test::sample_height_field(60, 60, 1.f, stepped), {{30.f, 30.f}}, 9.f, stepped);
+  p.cloud.normals.clear();  // a depth frame has none (with them the slope spline is used)
+  FillOptions plain, gcv;
+  plain.method = gcv.method = FillMethod::Smooth;
+  gcv.cross_validate_hole_spline = true;
+  const FillResult rp = fill_holes(p.cloud, p.holes, plain);
+  const FillResult rg = fill_holes(p.cloud, p.holes, gcv);
+  ASSERT_GT(rp.added.size(), 100u);
+  ASSERT_GT(rg.added.size(), 100u);
+  const float ep = rms_height_error(rp.added, plane), eg = rms_height_error(rg.added, plane);
+  std::cout << "quantised plane, RMS height error: interpolating " << ep << ", cross-validated "
+            << eg << '\n';
+  EXPECT_LT(eg, 0.3f * ep);  // measured 0.0049 against 0.126
+}
+
 TEST(FillHoles, NewPointsAtRimDensityAndOffExistingPoints) {
   const Punched p = relief_scene({{46.f, 47.f}});
   for (FillMethod m : {FillMethod::Context, FillMethod::Smooth}) {

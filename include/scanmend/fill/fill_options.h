@@ -79,6 +79,13 @@ struct FillOptions {
   /// "Session 6: the seam"). Deeper inside, the copy is kept as it is. The blend is at most a
   /// quarter of the hole's radius wide. 0: no blend.
   float seam_feather_spacings = 3.0f;
+  /// The hole's own thin-plate surface (the smooth fill's, and T_hole of a copy; not the slope
+  /// spline of rim_slope_spacings) is smoothed by the λ of least generalized cross-validation
+  /// score instead of nearly interpolating the rim band. Off by default: on the punched meshes
+  /// it flattens domes (armadillo 0.668 → 0.989 s, dragon 3.23 → 4.25 s); on a depth camera's
+  /// quantised frame it follows the surface instead of the steps (Kinect, smooth fill, 0.497 →
+  /// 0.352 s; docs/fill.md "Session 6: smoothing the rim spline for depth cameras").
+  bool cross_validate_hole_spline = false;
   /// The copy's thin-plate surface (GeometryWarp::ThinPlate) is smoothed by the λ of least
   /// generalized cross-validation score, so the noise of the copied band does not enter the
   /// displacement T_hole − T_copy; false: nearly interpolating, like the hole's (docs/fill.md).
