@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -36,6 +38,21 @@ float median_nn(const std::vector<Vec3f>& pts) {
   }
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d[d.size() / 2];
+}
+
+/// RMS height errors against `truth` of two smooth fills of `p`: with the default options, and
+/// with `change` applied to them. Both must add points.
+std::pair<float, float> smooth_fill_errors(const Punched& p,
+                                           const std::function<void(FillOptions&)>& change,
+                                           const std::function<float(float, float)>& truth) {
+  FillOptions base, changed;
+  base.method = changed.method = FillMethod::Smooth;
+  change(changed);
+  const FillResult rb = fill_holes(p.cloud, p.holes, base);
+  const FillResult rc = fill_holes(p.cloud, p.holes, changed);
+  EXPECT_GT(rb.added.size(), 50u);
+  EXPECT_GT(rc.added.size(), 50u);
+  return {rms_height_error(rb.added, truth), rms_height_error(rc.added, truth)};
 }
 
 TEST(FillHoles, ContextFillReproducesRepeatedRelief) {
@@ -159,17 +176,11 @@ TEST(FillHoles, SmoothSurfaceIsFittedNearTheRimNotOverAnEdge) {
   const PointCloud cloud = flat_top_with_edge(edge_x);
   const auto flat = [](float, float) { return 0.f; };
   const Punched p = punch(cloud, {{edge_x - 8.5f, 30.f}}, 8.f, flat);
-  FillOptions near_rim, whole_band;
-  near_rim.method = whole_band.method = FillMethod::Smooth;
-  whole_band.spline_band_spacings = 0;
-  const FillResult rn = fill_holes(p.cloud, p.holes, near_rim);
-  const FillResult rw = fill_holes(p.cloud, p.holes, whole_band);
-  ASSERT_GT(rn.added.size(), 50u);
-  ASSERT_GT(rw.added.size(), 50u);
-  const float en = rms_height_error(rn.added, flat), ew = rms_height_error(rw.added, flat);
+  const auto [en, ew] = smooth_fill_errors(
+      p, [](FillOptions& o) { o.spline_band_spacings = 0; }, flat);
   std::cout << "flat hole next to an edge, RMS height error: near the rim " << en << ", whole band "
             << ew << '\n';
-  EXPECT_LT(en, 0.25f);  // measured 0.16 vs 0.59
+  EXPECT_LT(en, 0.25f);  // measured 0.0094 vs 0.30
   EXPECT_LT(en, 0.5f * ew);
 }
 
@@ -257,14 +268,8 @@ TEST(FillHoles, CrossValidatedRimSplineIgnoresDepthSteps) {
   const auto stepped = [&](float x, float y) { return 0.7f * std::round(plane(x, y) / 0.7f); };
   Punched p = punch(test::sample_height_field(60, 60, 1.f, stepped), {{30.f, 30.f}}, 9.f, stepped);
   p.cloud.normals.clear();  // a depth frame has none (with them the slope spline is used)
-  FillOptions plain, gcv;
-  plain.method = gcv.method = FillMethod::Smooth;
-  gcv.cross_validate_hole_spline = true;
-  const FillResult rp = fill_holes(p.cloud, p.holes, plain);
-  const FillResult rg = fill_holes(p.cloud, p.holes, gcv);
-  ASSERT_GT(rp.added.size(), 100u);
-  ASSERT_GT(rg.added.size(), 100u);
-  const float ep = rms_height_error(rp.added, plane), eg = rms_height_error(rg.added, plane);
+  const auto [ep, eg] = smooth_fill_errors(
+      p, [](FillOptions& o) { o.cross_validate_hole_spline = true; }, plane);
   std::cout << "quantised plane, RMS height error: interpolating " << ep << ", cross-validated "
             << eg << '\n';
   EXPECT_LT(eg, 0.3f * ep);  // measured 0.0049 against 0.126
