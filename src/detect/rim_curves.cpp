@@ -65,6 +65,7 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
     struct Verdict {
       bool sheet = false, empty = false, gap = false;
       PlaneFit fit;
+      PlaneFit centred;  // fit about ev.centre (the inner rim's centroid), the hole's plane
       float mean_radius = 0;
       RimCurveEvidence ev;
     };
@@ -84,6 +85,8 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
       v.mean_radius = float(radius / double(rim.size()));
       if (!(v.mean_radius > 0) || v.mean_radius > options.max_hole_radius) return v;
       v.ev = rim_curve_evidence(pts, tree, graph, local6, fan, rim, v.fit, spacing, found);
+      v.centred = v.fit;
+      v.centred.center = v.ev.centre;
       // The rim goes around: 36 sectors about the centre, or (session 6) its own loop order,
       // which a sparse rim of n < 36 flagged points can fill (punched holes of bunny_closed and
       // armadillo with rims of 18–22 points: sectors 0.44–0.56, loop 1.00). Not on the second
@@ -91,9 +94,7 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
       // Kinect frame's sparse background, loop 0.71 → 1.00 after the trim).
       bool around = v.ev.coverage >= options.min_curve_coverage;
       if (!around && loop_order && options.min_curve_loop_coverage > 0) {
-        PlaneFit cfit = v.fit;
-        cfit.center = v.ev.centre;
-        around = loop_coverage(pts, rim, cfit, options.curve_loop_step * v.ev.rim_spacing) >=
+        around = loop_coverage(pts, rim, v.centred, options.curve_loop_step * v.ev.rim_spacing) >=
                  options.min_curve_loop_coverage;
       }
       v.sheet = double(inward) >= options.min_inward_fraction * double(rim.size()) &&
@@ -113,10 +114,8 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
       // plane and pull the centre off. Only the inner rim is the hole's: keep the points within
       // curve_spur_spacings rim spacings behind it, sector by sector, and test the sheet again
       // (and the centre's emptiness, the centre having moved).
-      PlaneFit cfit = verdict.fit;
-      cfit.center = verdict.ev.centre;
       std::vector<Index> trimmed = trim_to_inner_rim(
-          pts, boundary, cfit, options.curve_spur_spacings * verdict.ev.rim_spacing);
+          pts, boundary, verdict.centred, options.curve_spur_spacings * verdict.ev.rim_spacing);
       if (trimmed.size() >= options.min_hole_points && trimmed.size() < boundary.size()) {
         Verdict inner = classify(trimmed, false);
         accept = inner.sheet && inner.empty;
@@ -128,15 +127,13 @@ void add_rim_curve_holes(std::span<const Vec3f> pts, const KdTree& tree, const K
       continue;
     }
     const RimCurveEvidence& ev = verdict.ev;
-    PlaneFit cfit = verdict.fit;
-    cfit.center = ev.centre;
     Hole hole;
     hole.center = ev.centre;
     hole.normal = verdict.fit.normal;
     hole.radius = verdict.mean_radius;
     // No saddle from the fronts: the centre's distance to the samples is the field's value.
-    detail::finish_hole(hole, pts, fan, oriented, boundary, cfit, ev.coverage, ev.centre_gap,
-                        false);
+    detail::finish_hole(hole, pts, fan, oriented, boundary, verdict.centred, ev.coverage,
+                        ev.centre_gap, false);
     for (const Index p : boundary) {
       in_hole[p] = 1;
       in_border[p] = 0;

@@ -210,8 +210,7 @@ bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedP
   }
   // At most a quarter of the hole's radius: a small hole is mostly rim, and blending it all
   // would replace the copy by the smooth surface.
-  const float radius = h.hole->radius > 0 ? h.hole->radius : h.r_max;
-  feather_into_rim(h, std::min(options.seam_feather_spacings * h.sample_spacing, 0.25f * radius),
+  feather_into_rim(h, std::min(options.seam_feather_spacings * h.sample_spacing, 0.25f * h.radius),
                    values);
   return true;
 }

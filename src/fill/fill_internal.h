@@ -68,6 +68,7 @@ struct HoleSetup {
   const Hole* hole = nullptr;
   HoleRegion region;
   float r_max = 0;       // largest centre–rim distance (at least one spacing)
+  float radius = 0;      // the detector's radius of the hole, or r_max when it gave none
   Vec3f up;              // the rim's mean normal
   float band_outer = 0;  // outer radius of the rim band
   /// The ranking's hole_frame (the band's plane without a ranking): the frame the candidate

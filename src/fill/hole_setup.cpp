@@ -187,7 +187,8 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
     const Vec3f l = h.frame.to_local(cloud.positions[i]);
     rim_xy.emplace_back(l.x(), l.y());
   }
-  h.outline.emplace(rim_xy, hole.radius > 0 ? hole.radius : h.r_max);
+  h.radius = hole.radius > 0 ? hole.radius : h.r_max;
+  h.outline.emplace(rim_xy, h.radius);
 
   // The rim's own nearest-neighbour spacing sets the new samples' spacing (§ density).
   std::vector<float> nn;
