@@ -123,7 +123,9 @@ FillResult fill_holes_with_donors(const PointCloud& input, const HoleDetectionRe
   DonorSources local;
   DonorSources& s = sources ? *sources : local;
   s = merge_donors(input, holes, donors, donor_options);
-  return fill_holes(s.cloud, s.holes, options);
+  FillResult result = fill_holes(s.cloud, s.holes, options);
+  if (!result.input_normals.empty()) result.input_normals.resize(input.size());  // donors' last
+  return result;
 }
 
 namespace {

@@ -279,6 +279,7 @@ FillResult fill_holes(const FillPreparation& prep, const FillOptions& options) {
     }
     result.holes.push_back(std::move(o.report));
   }
+  if (!result.added.empty()) result.input_normals = prep.oriented().normals;
   progress.finish();
   result.seconds = seconds_since(t0);
   return result;
@@ -304,6 +305,19 @@ PointCloud filled_cloud(const PointCloud& input, const FillResult& fill) {
   out.add_field("hole_id", ScalarType::Int32, -1.0);
   PointCloud tail = fill.added;
   if (!input.has_colors()) tail.colors.clear();
+  const bool known = fill.input_normals.size() == input.size();
+  if (!input.has_normals() && known && tail.has_normals()) {
+    out.normals = fill.input_normals;
+  } else if (input.has_normals() && known) {
+    // The preparation may have turned the file's normals over (docs/fill.md step 1); the new
+    // points then follow the file's side, not the preparation's.
+    std::size_t away = 0;
+    for (std::size_t i = 0; i < input.size(); ++i)
+      away += input.normals[i].dot(fill.input_normals[i]) < 0;
+    if (2 * away > input.size())
+      for (Vec3f& n : tail.normals)
+        n = -n;
+  }
   ScalarField& ids = tail.add_field("hole_id", ScalarType::Int32, -1.0);
   for (std::size_t i = 0; i < fill.added_hole_id.size() && i < ids.values.size(); ++i)
     ids.values[i] = fill.added_hole_id[i];

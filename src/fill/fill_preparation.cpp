@@ -11,49 +11,50 @@
 namespace scanmend {
 namespace {
 
-// Oriented normals (§5.2.1 needs them for the curvature signs and the patch frames): the
-// input's when it has them and they agree with the detector's orientation (or the detector gave
-// none), the detector's otherwise, estimated and MST-oriented as a last resort.
+// Oriented normals (§5.2.1 needs them for the curvature signs and the patch frames). The given
+// ones (`holes.oriented_normals`: the detector's, or a donor merge's) keep their directions, but
+// their signs are made consistent along the MST (Hoppe): the detector's inside/outside labels
+// leave whole regions of scans with holes turned over (agreement with the mesh's normals:
+// bunny_scan 0.67, dragon 0.73, noisy punched bunny 0.65 against 1.0, 0.996, 1.0 by the MST;
+// docs/fill.md "Session 7: normals"). Points without a given normal are estimated (PCA). The
+// input's own normals are kept (or turned over as a whole) when they agree with those on more
+// than 90 % (10 %) of the points, or when nothing was given to compare them with.
 std::vector<Vec3f> oriented_normals(const PointCloud& cloud, const HoleDetectionResult& holes,
                                     const KnnGraph& graph, bool& measured) {
   const std::size_t n = cloud.size();
-  const bool have_detect = holes.oriented_normals.size() == n;
+  const bool given = holes.oriented_normals.size() == n;
   measured = cloud.has_normals();
-  if (cloud.has_normals()) {
-    if (!have_detect) return cloud.normals;
-    std::size_t agree = 0, compared = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const float d = cloud.normals[i].dot(holes.oriented_normals[i]);
-      if (d == 0) continue;
-      ++compared;
-      agree += d > 0;
-    }
-    // An input oriented the other way throughout is still consistent; a mixed one is not.
-    if (compared == 0 || agree > 0.9 * compared) return cloud.normals;
-    if (agree < 0.1 * compared) {
-      std::vector<Vec3f> flipped = cloud.normals;
-      for (Vec3f& v : flipped)
-        v = -v;
-      return flipped;
-    }
-    measured = false;
+  if (measured && !given) return cloud.normals;
+  std::vector<Vec3f> normals;
+  if (given) {
+    normals = holes.oriented_normals;
+    std::vector<Vec3f> estimated;
+    for (std::size_t i = 0; i < n; ++i)
+      if (normals[i].squaredNorm() == 0) {
+        if (estimated.empty()) estimated = estimate_normals(cloud, graph).normals;
+        normals[i] = estimated[i];
+      }
+  } else {
+    normals = estimate_normals(cloud, graph).normals;
   }
-  std::vector<Vec3f> estimated;
-  const auto estimate = [&] {
-    if (!estimated.empty()) return;
-    estimated = estimate_normals(cloud, graph).normals;
-    orient_normals_mst(cloud, graph, estimated);
-  };
-  if (!have_detect) {
-    estimate();
-    return estimated;
+  orient_normals_mst(cloud, graph, normals);
+  if (!measured) return normals;
+  std::size_t agree = 0, compared = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float d = cloud.normals[i].dot(normals[i]);
+    if (d == 0) continue;
+    ++compared;
+    agree += d > 0;
   }
-  std::vector<Vec3f> normals = holes.oriented_normals;
-  for (std::size_t i = 0; i < n; ++i)
-    if (normals[i].squaredNorm() == 0) {
-      estimate();
-      normals[i] = estimated[i];
-    }
+  // An input oriented the other way throughout is still consistent; a mixed one is not.
+  if (compared == 0 || agree > 0.9 * compared) return cloud.normals;
+  if (agree < 0.1 * compared) {
+    std::vector<Vec3f> flipped = cloud.normals;
+    for (Vec3f& v : flipped)
+      v = -v;
+    return flipped;
+  }
+  measured = false;
   return normals;
 }
 

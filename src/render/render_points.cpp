@@ -52,6 +52,15 @@ struct Splat {
   }
 };
 
+// True when most normals are usable (finite, not zero): a file whose normals are mostly zeros
+// (a writer that fills the attribute it lacks) is shaded from depth instead, not flat.
+bool usable_normals(const std::vector<Vec3f>& normals) {
+  std::size_t good = 0;
+  for (const Vec3f& m : normals)
+    good += m.allFinite() && m.squaredNorm() > 0.25f;
+  return !normals.empty() && 2 * good >= normals.size();
+}
+
 // Area-weighted vertex normals of the triangles (zero for points on no triangle), for meshes
 // read without normals. Orientation does not matter: lighting is two-sided.
 std::vector<Vec3f> triangle_normals(const PointCloud& cloud) {
@@ -259,8 +268,9 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
   const Camera cam = make_camera(cloud.positions, o.view, width, height);
 
   std::vector<Vec3f> mesh_normals;
-  if (!cloud.has_normals() && !cloud.triangles.empty()) mesh_normals = triangle_normals(cloud);
-  const Vec3f* normals = cloud.has_normals()     ? cloud.normals.data()
+  const bool own_normals = cloud.has_normals() && usable_normals(cloud.normals);
+  if (!own_normals && !cloud.triangles.empty()) mesh_normals = triangle_normals(cloud);
+  const Vec3f* normals = own_normals             ? cloud.normals.data()
                          : !mesh_normals.empty() ? mesh_normals.data()
                                                  : nullptr;
   const bool has_normals = normals != nullptr;

@@ -182,6 +182,7 @@ FillResult ServeApp::combined_fill() const {
     out.added_hole_id.insert(out.added_hole_id.end(), f->added.size(), h.id);
     out.holes.push_back(f->report);
   }
+  if (!out.added.empty()) out.input_normals = prep_->oriented().normals;
   return out;
 }
 

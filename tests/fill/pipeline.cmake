@@ -6,3 +6,5 @@ scanmend_add_test(fill_cover_test SOURCES fill/fill_cover_test.cpp
   DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_dome_test SOURCES fill/fill_dome_test.cpp
   DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
+scanmend_add_test(fill_normals_test SOURCES fill/fill_normals_test.cpp
+  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)

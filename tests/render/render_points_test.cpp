@@ -135,6 +135,20 @@ TEST(RenderPoints, WithoutNormalsShadesFromTheDepthImage) {
   EXPECT_GT(lit, far + 40.0f);
 }
 
+TEST(RenderPoints, MostlyZeroNormalsAreShadedFromTheDepthImage) {
+  // A writer that fills a normal attribute it lacks with zeros: shaded as if there were none,
+  // not flat (every pixel facing the viewer).
+  PointCloud sphere = test::sample_sphere(20000);
+  for (std::size_t i = 0; i < sphere.size(); ++i)
+    if (i % 10 != 0) sphere.normals[i] = Vec3f::Zero();
+  const RenderResult zeros = render_points(sphere, small());
+  sphere.normals.clear();
+  const RenderResult none = render_points(sphere, small());
+  EXPECT_EQ(zeros.image.rgb, none.image.rgb);
+  const auto [lit, far] = lit_and_far(zeros.image, sphere_disc(zeros));
+  EXPECT_GT(lit, far + 40.0f);
+}
+
 TEST(RenderPoints, InwardNormalsLightTheSameWay) {
   PointCloud sphere = test::sample_sphere(20000);
   const RenderResult out = render_points(sphere, small());

@@ -66,6 +66,10 @@ struct FillResult {
   PointCloud added;
   std::vector<int> added_hole_id;  ///< #added: the hole each new point fills
   std::vector<HoleFillReport> holes;
+  /// The oriented unit normals the fill used for the input's points (#P, in input order; the
+  /// file's, the detector's or estimated, see docs/fill.md step 1); empty when nothing was
+  /// filled. The new points' normals face the same side.
+  std::vector<Vec3f> input_normals;
   double seconds = 0;
 };
 
@@ -85,8 +89,10 @@ FillResult fill_holes(const PointCloud& cloud, const HoleDetectionResult& holes,
 FillResult fill_holes(const FillPreparation& prep, const FillOptions& options);
 
 /// The repaired cloud: `input` unchanged and in order, then `fill.added`, with an Int32 field
-/// `hole_id` (−1 for input points). New points keep their normals (input points without normals
-/// get zero normals); colours are kept when the input has them.
+/// `hole_id` (−1 for input points); colours are kept when the input has them. Every point has a
+/// normal: an input without normals gets `fill.input_normals` (never zeros, which viewers shade
+/// as black or flat); an input with its own keeps them, and the new points' normals are turned
+/// to the side the input's face when most of the input's face away from `fill.input_normals`.
 PointCloud filled_cloud(const PointCloud& input, const FillResult& fill);
 
 /// The candidate ranking of one hole, as fill_holes sees it (for `scanmend candidates`).

@@ -1,0 +1,101 @@
+// The normals of a fill's output: consistent orientation from the preparation (even when the
+// detector's labels turn a region over), a normal for every output point, and new normals on the
+// side the input file's own normals face.
+
+#include <cstddef>
+
+#include <gtest/gtest.h>
+
+#include "scanmend/fill/fill_holes.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "support/fixtures.h"
+
+namespace scanmend {
+namespace {
+
+struct SphereScene {
+  PointCloud cloud;
+  HoleDetectionResult holes;
+};
+
+// A unit sphere with a ball hole at the north pole, its rim given as the hole's boundary; the
+// cloud keeps no normals.
+SphereScene punched_sphere() {
+  SphereScene s;
+  s.cloud = test::sample_sphere(6000, 1.f);
+  const Vec3f pole(0, 0, 1);
+  test::punch_ball_hole(s.cloud, pole, 0.3f);
+  s.cloud.normals.clear();
+  Hole hole;
+  hole.center = Vec3f(0, 0, 0.955f);
+  hole.normal = Vec3f::UnitZ();
+  hole.radius = 0.3f;
+  for (Index i = 0; i < s.cloud.size(); ++i)
+    if ((s.cloud.positions[i] - pole).norm() < 0.3f + 0.05f) hole.boundary.push_back(i);
+  s.holes.holes.push_back(hole);
+  return s;
+}
+
+double outward_fraction(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals,
+                        std::size_t begin, std::size_t end) {
+  std::size_t out = 0;
+  for (std::size_t i = begin; i < end; ++i)
+    out += normals[i].dot(positions[i]) > 0;
+  return double(out) / double(end - begin);
+}
+
+TEST(FillNormals, GivenNormalsWithATurnedOverRegionAreMadeConsistent) {
+  // The detector's inside/outside labels can turn whole regions of a scan with holes over
+  // (bunny_scan: 33 % of its points); the preparation keeps their directions, not their signs.
+  SphereScene s = punched_sphere();
+  for (const Vec3f& p : s.cloud.positions)
+    s.holes.oriented_normals.push_back(p.z() < -0.3f ? Vec3f(-p) : p);
+  const double given =
+      outward_fraction(s.cloud.positions, s.holes.oriented_normals, 0, s.cloud.size());
+  ASSERT_LT(given, 0.8);
+  const auto prep = prepare_fill(s.cloud, s.holes);
+  const std::vector<Vec3f>& n = prep->oriented().normals;
+  ASSERT_EQ(n.size(), s.cloud.size());
+  EXPECT_GT(outward_fraction(s.cloud.positions, n, 0, n.size()), 0.999);
+}
+
+TEST(FillNormals, AnInputWithoutNormalsGetsTheFillsNormalsNotZeros) {
+  const SphereScene s = punched_sphere();
+  FillOptions opt;
+  opt.method = FillMethod::Smooth;
+  const FillResult r = fill_holes(s.cloud, s.holes, opt);
+  ASSERT_GT(r.added.size(), 30u);
+  ASSERT_EQ(r.input_normals.size(), s.cloud.size());
+  const PointCloud out = filled_cloud(s.cloud, r);
+  ASSERT_EQ(out.normals.size(), out.size());
+  for (const Vec3f& m : out.normals)
+    ASSERT_NEAR(m.norm(), 1.f, 1e-4f);
+  const std::size_t n_in = s.cloud.size();
+  // Outward (the MST's vote on a closed surface), and the new points on the same side.
+  EXPECT_GT(outward_fraction(out.positions, out.normals, 0, n_in), 0.999);
+  EXPECT_EQ(outward_fraction(out.positions, out.normals, n_in, out.size()), 1.0);
+  for (std::size_t i = 0; i < n_in; ++i)
+    ASSERT_EQ(out.positions[i], s.cloud.positions[i]);
+}
+
+TEST(FillNormals, NewNormalsFaceTheSideOfTheInputsOwnNormals) {
+  // The file's normals face inward; the preparation turns them over to agree with the given
+  // (outward) ones, and the output must still agree with the file.
+  SphereScene s = punched_sphere();
+  for (const Vec3f& p : s.cloud.positions) {
+    s.cloud.normals.push_back(-p);
+    s.holes.oriented_normals.push_back(p);
+  }
+  FillOptions opt;
+  opt.method = FillMethod::Smooth;
+  const FillResult r = fill_holes(s.cloud, s.holes, opt);
+  ASSERT_GT(r.added.size(), 30u);
+  const PointCloud out = filled_cloud(s.cloud, r);
+  const std::size_t n_in = s.cloud.size();
+  for (std::size_t i = 0; i < n_in; ++i)
+    ASSERT_EQ(out.normals[i], s.cloud.normals[i]);
+  EXPECT_EQ(outward_fraction(out.positions, out.normals, n_in, out.size()), 0.0);
+}
+
+}  // namespace
+}  // namespace scanmend
