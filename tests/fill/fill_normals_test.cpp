@@ -6,8 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include "scanmend/detect/detect_holes.h"
 #include "scanmend/fill/fill_holes.h"
+#include "scanmend/io/ply.h"
 #include "scanmend/spatial/kd_tree.h"
+#include "support/data_path.h"
 #include "support/fixtures.h"
 
 namespace scanmend {
@@ -95,6 +98,43 @@ TEST(FillNormals, NewNormalsFaceTheSideOfTheInputsOwnNormals) {
   for (std::size_t i = 0; i < n_in; ++i)
     ASSERT_EQ(out.normals[i], s.cloud.normals[i]);
   EXPECT_EQ(outward_fraction(out.positions, out.normals, n_in, out.size()), 0.0);
+}
+
+TEST(FillNormals, DetectThenFillOnBunnyScanKeepsTheMeshsOrientation) {
+  // A real scan with holes, detected then filled as `scanmend fill INPUT` does: the labels of
+  // the detector's flood turned a third of its points over (agreement 0.67).
+  SCANMEND_REQUIRE_DATA(path, "bunny_scan.ply");
+  const PointCloud scan = read_ply(path).cloud;
+  ASSERT_FALSE(scan.has_normals());
+  ASSERT_FALSE(scan.triangles.empty());
+  std::vector<Vec3f> mesh(scan.size(), Vec3f::Zero());
+  for (const auto& t : scan.triangles) {
+    const Vec3f& a = scan.positions[t[0]];
+    const Vec3f n = (scan.positions[t[1]] - a).cross(scan.positions[t[2]] - a);
+    for (const Index v : t)
+      mesh[v] += n;
+  }
+  const HoleDetectionResult holes = detect_holes(scan);
+  ASSERT_GE(holes.holes.size(), 3u);
+  FillOptions opt;
+  opt.method = FillMethod::Smooth;
+  const FillResult r = fill_holes(scan, holes, opt);
+  ASSERT_GT(r.added.size(), 100u);
+  const PointCloud out = filled_cloud(scan, r);
+  std::size_t agree = 0, with_mesh = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (mesh[i].squaredNorm() == 0) continue;
+    ++with_mesh;
+    agree += out.normals[i].dot(mesh[i]) > 0;
+  }
+  const double a = double(agree) / double(with_mesh);
+  EXPECT_GT(std::max(a, 1 - a), 0.99) << a;
+  // Each new point faces the side of its nearest input point.
+  const KdTree tree(scan.positions);
+  std::size_t along = 0;
+  for (std::size_t i = scan.size(); i < out.size(); ++i)
+    along += out.normals[i].dot(out.normals[tree.nearest(out.positions[i]).index]) > 0;
+  EXPECT_GT(double(along) / double(out.size() - scan.size()), 0.99);
 }
 
 }  // namespace

@@ -7,4 +7,4 @@ scanmend_add_test(fill_cover_test SOURCES fill/fill_cover_test.cpp
 scanmend_add_test(fill_dome_test SOURCES fill/fill_dome_test.cpp
   DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_normals_test SOURCES fill/fill_normals_test.cpp
-  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
+  DEPENDS scanmend_fill scanmend_detect scanmend_io OpenMP::OpenMP_CXX)
