@@ -193,6 +193,20 @@ class FillContext:
         return mesh_distance(self.mesh_xyz, self.mesh_faces, pts, tree=self.tri_tree)
 
 
+def true_hole_of(truth, xyz, reach=1.5):
+    """For each point, the id of the true hole it lies in: the one of least distance to its centre
+    over its radius, when that is at most `reach`; -1 elsewhere."""
+    holes = truth["holes"]
+    if not holes or len(xyz) == 0:
+        return np.full(len(xyz), -1, np.int64)
+    c = np.array([h["center"] for h in holes], float)
+    r = np.array([h["radius"] for h in holes], float)
+    rel = np.linalg.norm(xyz[:, None, :] - c[None, :, :], axis=2) / r[None, :]
+    best = rel.argmin(1)
+    ids = np.array([h["id"] for h in holes], np.int64)[best]
+    return np.where(rel[np.arange(len(xyz)), best] <= reach, ids, -1)
+
+
 def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
     """Per-hole and pooled fill metrics of one method's new points (positions, colours or None,
     hole ids). geometry=False for the colour baselines (oracle positions)."""

@@ -13,7 +13,7 @@ DET_GROUPS = [("geometry", "punched closed models, clean"),
               ("noise", "punched closed models, noise 0.3 s"),
               ("closed", "intact closed models (0 holes)"), ("real", "bunny_scan real holes"),
               ("open", "open scans (border + real holes)")]
-FILL_METHODS = ["scanmend", "scanmend_smooth", "scanmend_donor", "poisson", "cgal_fair", "rim_nearest_colour", "rim_mean_colour"]
+FILL_METHODS = ["scanmend", "scanmend_smooth", "scanmend_detected", "scanmend_donor", "poisson", "cgal_fair", "rim_nearest_colour", "rim_mean_colour"]
 FILL_COLS = [("dist_mean", "dist/s mean"), ("dist_p95", "dist/s p95"),
              ("coverage_miss", "uncovered"), ("density", "density"),
              ("density_areal", "areal density"), ("detail", "detail"),

@@ -212,13 +212,17 @@ class Bench:
         donor = os.path.join(cdir, "donor.ply") if spec.get("donor") else None
         # scanmend_smooth is scanmend's own fallback (--method smooth): the gap between it and
         # "scanmend" is what copying context adds, or costs, on each case.
-        variants = [("scanmend", [])] + (
-            [("scanmend_donor", ["--donor", donor])] if donor else
-            [("scanmend_smooth", ["--method", "smooth"])])
+        # scanmend_detected is what `scanmend fill INPUT` alone does: its own detection, then
+        # the fill; its new points are scored against the true hole each lies in (holes it did
+        # not find stay open, false ones add points outside every true hole).
+        variants = [("scanmend", ["--holes", holes])] + (
+            [("scanmend_donor", ["--holes", holes, "--donor", donor])] if donor else
+            [("scanmend_smooth", ["--holes", holes, "--method", "smooth"]),
+             ("scanmend_detected", [])])
         for method, extra in variants:
             out = os.path.join(rdir, f"{method}_filled.ply")
             st = os.path.join(rdir, f"{method}_fill_stats.json")
-            r = self.sm("fill", inp, "-o", out, "--holes", holes, *extra, "--report",
+            r = self.sm("fill", inp, "-o", out, *extra, "--report",
                         os.path.join(rdir, f"{method}_fill_report.json"), stats=st,
                         outputs=[out])
             new = None
@@ -226,6 +230,8 @@ class Bench:
                 new, problem = read_scanmend_fill(out, in_xyz)
                 if problem:
                     r["status"] = "failed: " + problem
+                elif method == "scanmend_detected":
+                    new = (new[0], new[1], metrics.true_hole_of(truth, new[0]))
             add(method, r, new)
         if donor:
             self.results["fill"] += rows
