@@ -66,9 +66,9 @@ struct FillResult {
   PointCloud added;
   std::vector<int> added_hole_id;  ///< #added: the hole each new point fills
   std::vector<HoleFillReport> holes;
-  /// The oriented unit normals the fill used for the input's points (#P, in input order; the
-  /// file's, the detector's or estimated, see docs/fill.md step 1); empty when nothing was
-  /// filled. The new points' normals face the same side.
+  /// The oriented unit normals the fill used for the input's points (#P, in input order: the
+  /// file's, or the detector's directions re-signed along the MST, or estimated; docs/fill.md
+  /// step 1); empty when nothing was filled. The new points' normals face the same side.
   std::vector<Vec3f> input_normals;
   double seconds = 0;
 };
