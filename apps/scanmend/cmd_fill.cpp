@@ -168,6 +168,10 @@ Handler add_fill_command(CLI::App& app, Session& session) {
   sub->add_option("--min-similarity", o.min_similarity,
                   "Below this candidate score, fill smoothly instead")
       ->check(CLI::Range(0.0f, 1.0f));
+  sub->add_option(
+         "--min-band-fitness", o.min_band_fitness,
+         "Below this share of a copy's rim band meeting the hole's, fill smoothly (0: off)")
+      ->check(CLI::Range(0.0f, 1.0f));
   sub->add_option("--cover-factor", o.candidates.cover_factor,
                   "Candidate centres about this x hole radius apart")
       ->check(CLI::PositiveNumber);

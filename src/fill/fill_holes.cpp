@@ -109,6 +109,59 @@ void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
   }
 }
 
+// The context fill of one hole (§6): places the geometry candidate (or region), copies its
+// colours, warps and resamples it into `values`. False, with the reason in `rep`, when the copy
+// is refused (its rim band misses the hole's, it does not reach or surround the hole); the
+// caller then fills smoothly.
+bool copy_context(const FillPreparation::Impl& s, const HoleSetup& h,
+                  const CandidateRanking& ranking, const PatchChoice& geometry_choice,
+                  const PatchChoice* color_choice, bool by_hand, const FillOptions& options,
+                  HoleFillReport& rep, std::vector<SampleValue>& values, bool& harmonic_color) {
+  const PlacedPatch geometry = place_geometry(s, h, ranking, geometry_choice, options);
+  rep.geometry = geometry.report;
+  // The paper's premise is a source whose context matches the hole's; ICP's fitness says how
+  // much of the copied band found the rim band (docs/fill.md "Session 7: copies that do not meet
+  // their rim").
+  if (!by_hand && geometry.report.fitness < options.min_band_fitness) {
+    std::ostringstream why;
+    why << "the copied patch's rim band meets the hole's on "
+        << std::lround(100 * geometry.report.fitness) << " % of its points (below "
+        << std::lround(100 * options.min_band_fitness) << " %)";
+    rep.reason = why.str();
+    rep.geometry.used = false;
+    return false;
+  }
+  const bool colored = s.cloud.has_colors();
+  std::vector<Vec3f> colors;
+  harmonic_color = colored && !color_choice && !ranking.color.empty() &&
+                   ranking.color.front().score < options.min_color_similarity;
+  if (harmonic_color) {
+    // The warp still needs per-point colours; the harmonic solve replaces them below.
+    for (Index i : geometry.source)
+      colors.push_back(s.cloud.colors[i]);
+  } else if (colored) {
+    colors = copy_colors(s, h, ranking, geometry, color_choice, rep);
+  }
+  if (!copy_fill(s, h, geometry, colors, options, rep, values)) {
+    rep.geometry.used = false;
+    rep.color = {};
+    harmonic_color = false;
+    return false;
+  }
+  std::ostringstream why;
+  if (!geometry_choice.source_region.empty()) {
+    why << "hand-drawn source region of " << geometry.report.region_points << " points";
+  } else {
+    why << (by_hand ? "chosen" : "best") << " geometry candidate (rank "
+        << geometry_choice.candidate_rank << ") score " << geometry.report.candidate.score;
+  }
+  if (harmonic_color)
+    why << "; colour harmonic from the rim (best colour candidate score "
+        << ranking.color.front().score << " below " << options.min_color_similarity << ")";
+  rep.reason = why.str();
+  return true;
+}
+
 HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const HoleChoice* choice,
                     const FillOptions& options) {
   const auto t0 = Clock::now();
@@ -154,35 +207,8 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
         << options.min_similarity;
     rep.reason = why.str();
   } else {
-    const PlacedPatch geometry = place_geometry(s, h, *ranking, geometry_choice, options);
-    rep.geometry = geometry.report;
-    std::vector<Vec3f> colors;
-    harmonic_color = colored && !color_choice && !ranking->color.empty() &&
-                     ranking->color.front().score < options.min_color_similarity;
-    if (harmonic_color) {
-      // The warp still needs per-point colours; the harmonic solve replaces them below.
-      for (Index i : geometry.source)
-        colors.push_back(s.cloud.colors[i]);
-    } else if (colored) {
-      colors = copy_colors(s, h, *ranking, geometry, color_choice, rep);
-    }
-    if (copy_fill(s, h, geometry, colors, options, rep, values)) {
-      context_done = true;
-      std::ostringstream why;
-      if (!geometry_choice.source_region.empty()) {
-        why << "hand-drawn source region of " << geometry.report.region_points << " points";
-      } else {
-        why << (by_hand ? "chosen" : "best") << " geometry candidate (rank "
-            << geometry_choice.candidate_rank << ") score " << geometry.report.candidate.score;
-      }
-      if (harmonic_color)
-        why << "; colour harmonic from the rim (best colour candidate score "
-            << ranking->color.front().score << " below " << options.min_color_similarity << ")";
-      rep.reason = why.str();
-    } else {
-      rep.geometry.used = false;
-      rep.color = {};
-    }
+    context_done = copy_context(s, h, *ranking, geometry_choice, color_choice, by_hand, options,
+                                rep, values, harmonic_color);
   }
   rep.method = context_done ? FillMethod::Context : FillMethod::Smooth;
   lift_samples(s, h, values, context_done, harmonic_color, options, out);

@@ -220,6 +220,28 @@ TEST_F(FillChoice, PerHoleMethodOverridesTheDefault) {
   EXPECT_EQ(r.holes[0].reason, "smooth method requested");
 }
 
+TEST_F(FillChoice, ACopyBelowTheBandFitnessFallsBackUnlessChosen) {
+  // The exact relief copy meets its rim everywhere (fitness 1); a gate above that stands for a
+  // copy whose band misses the rim, as one over a crease does (bunny_photo hole 2: 0.28).
+  const FillResult r = fill_holes(prep(), FillOptions{});
+  ASSERT_EQ(r.holes.size(), 1u);
+  EXPECT_EQ(r.holes[0].method, FillMethod::Context);
+  EXPECT_GT(r.holes[0].geometry.fitness, 0.9);
+  FillOptions strict;
+  strict.min_band_fitness = 1.5f;
+  const FillResult gated = fill_holes(prep(), strict);
+  EXPECT_EQ(gated.holes[0].method, FillMethod::Smooth);
+  EXPECT_FALSE(gated.holes[0].geometry.used);
+  EXPECT_NE(gated.holes[0].reason.find("rim band meets the hole's on"), std::string::npos)
+      << gated.holes[0].reason;
+  EXPECT_EQ(gated.holes[0].geometry.fitness, r.holes[0].geometry.fitness);  // what was tried
+  // A copy the user chose is kept.
+  HoleChoice second;
+  second.geometry.candidate_rank = 1;
+  strict.choices = {second};
+  EXPECT_EQ(fill_holes(prep(), strict).holes[0].method, FillMethod::Context);
+}
+
 TEST_F(FillChoice, BadChoicesAreRejected) {
   const auto fill_with = [&](const HoleChoice& c) {
     FillOptions opt;

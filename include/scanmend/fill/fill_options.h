@@ -43,6 +43,11 @@ struct FillOptions {
   /// method falls back to the smooth fill for that hole. Only the automatic choice is tested: a
   /// hole whose geometry the user chose (another rank, a region, an adjustment) is copied.
   float min_similarity = 0.0f;
+  /// Below this ICP fitness of the automatic geometry copy (the fraction of its copied rim-band
+  /// points that find a point of the hole's band within the correspondence distance) the copy
+  /// does not meet the hole's surroundings and the hole is filled smoothly (docs/fill.md
+  /// "Session 7: copies that do not meet their rim"). A copy the user chose is kept. 0: off.
+  float min_band_fitness = 0.5f;
   /// Width of the rim band (ICP and Dirichlet band) in spacings; at least band_radius_fraction ×
   /// hole radius, and never beyond the candidate's context disc.
   float band_spacings = 3.0f;
