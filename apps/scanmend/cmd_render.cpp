@@ -18,6 +18,7 @@ struct RenderArgs {
   float view_radius = 0;
   int supersampling = 1;
   bool perspective = false;
+  bool shade_from_depth = false;
 };
 
 template <int N>
@@ -66,6 +67,7 @@ int run_render(const RenderArgs& args, Session& session) {
   if (args.view_radius > 0) ro.view.view_radius = args.view_radius;
   if (args.perspective) ro.view.projection = Projection::Perspective;
   ro.supersampling = args.supersampling;
+  ro.use_normals = !args.shade_from_depth;
 
   const ReadResult read = session.read_input(args.input);
   if (!args.holes.empty()) {
@@ -112,6 +114,9 @@ Handler add_render_command(CLI::App& app, Session& session) {
   sub->add_option("--supersampling", args->supersampling, "Anti-aliasing factor (1-4)")
       ->check(CLI::Range(1, 4));
   sub->add_flag("--perspective", args->perspective, "Perspective instead of orthographic");
+  sub->add_flag(
+      "--shade-from-depth", args->shade_from_depth,
+      "Shade from the depth image, not the file's normals (draws a scan and its repair alike)");
   return [args, &session] { return run_render(*args, session); };
 }
 

@@ -281,7 +281,9 @@ class Bench:
     # ------------------------------------------------------------ pictures
     def render(self, src, png, size="256x192", **kw):
         tmp = png + ".tmp.png"
-        args = ["render", src, "-o", tmp, "--size", size]
+        # Shaded from depth: the inputs carry no normals and the fills do, and the panels of
+        # one picture must be drawn alike.
+        args = ["render", src, "-o", tmp, "--size", size, "--shade-from-depth"]
         if kw.get("holes"):
             args += ["--holes", kw["holes"]]
         if kw.get("view"):

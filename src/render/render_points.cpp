@@ -268,8 +268,9 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
   const Camera cam = make_camera(cloud.positions, o.view, width, height);
 
   std::vector<Vec3f> mesh_normals;
-  const bool own_normals = cloud.has_normals() && usable_normals(cloud.normals);
-  if (!own_normals && !cloud.triangles.empty()) mesh_normals = triangle_normals(cloud);
+  const bool own_normals = o.use_normals && cloud.has_normals() && usable_normals(cloud.normals);
+  if (o.use_normals && !own_normals && !cloud.triangles.empty())
+    mesh_normals = triangle_normals(cloud);
   const Vec3f* normals = own_normals             ? cloud.normals.data()
                          : !mesh_normals.empty() ? mesh_normals.data()
                                                  : nullptr;

@@ -149,6 +149,16 @@ TEST(RenderPoints, MostlyZeroNormalsAreShadedFromTheDepthImage) {
   EXPECT_GT(lit, far + 40.0f);
 }
 
+TEST(RenderPoints, IgnoringNormalsShadesLikeACloudWithout) {
+  PointCloud sphere = test::sample_sphere(20000);
+  RenderOptions o = small();
+  o.use_normals = false;
+  const RenderResult ignored = render_points(sphere, o);
+  EXPECT_NE(ignored.image.rgb, render_points(sphere, small()).image.rgb);
+  sphere.normals.clear();
+  EXPECT_EQ(ignored.image.rgb, render_points(sphere, small()).image.rgb);
+}
+
 TEST(RenderPoints, InwardNormalsLightTheSameWay) {
   PointCloud sphere = test::sample_sphere(20000);
   const RenderResult out = render_points(sphere, small());

@@ -65,10 +65,13 @@ struct RenderOptions {
   /// Empty, or #P RGB colours in [0, 1] used instead of cloud.colors (e.g. new points tinted).
   std::span<const Vec3f> colors;
 
-  /// Lambert shading from the normals: cloud.normals (oriented or not: lighting is two-sided),
-  /// else the triangles' area-weighted normals, else the blended depth image's screen-space
-  /// gradient (a fallback: faint terracing). false: flat colours.
+  /// Lambert shading from the normals: cloud.normals (oriented or not: lighting is two-sided;
+  /// ignored when mostly zero), else the triangles' area-weighted normals, else the blended
+  /// depth image's screen-space gradient (a fallback: faint terracing). false: flat colours.
   bool shading = true;
+  /// false: shade from the depth image even when the cloud has normals or triangles, so that
+  /// clouds with and without normals (a scan and its repair) are drawn alike.
+  bool use_normals = true;
   float ambient = 0.3f;  ///< shade = ambient + (1 − ambient) × max(0, n · light)
   /// Key light direction in camera coordinates (x right, y up, z away from the viewer):
   /// from the upper left, in front.
