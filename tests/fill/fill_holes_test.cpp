@@ -327,20 +327,10 @@ TEST(FillHoles, StripedColourContinuesThroughTheHole) {
 }
 
 TEST(FillHoles, SmoothFillOnSphereCapStaysOnTheSphere) {
-  PointCloud cloud = test::sample_sphere(6000, 1.f);
-  const Vec3f pole(0, 0, 1);
-  test::punch_ball_hole(cloud, pole, 0.3f);
-  HoleDetectionResult holes;
-  Hole hole;
-  hole.center = Vec3f(0, 0, 0.955f);
-  hole.normal = Vec3f::UnitZ();
-  hole.radius = 0.3f;
-  for (Index i = 0; i < cloud.size(); ++i)
-    if ((cloud.positions[i] - pole).norm() < 0.3f + 0.05f) hole.boundary.push_back(i);
-  holes.holes.push_back(hole);
+  const Punched p = test::sphere_cap_scene();
   FillOptions opt;
   opt.method = FillMethod::Smooth;
-  const FillResult r = fill_holes(cloud, holes, opt);
+  const FillResult r = fill_holes(p.cloud, p.holes, opt);
   ASSERT_GT(r.added.size(), 30u);
   const float spacing = std::sqrt(4 * std::numbers::pi_v<float> / 6000);
   double worst = 0, sum = 0;

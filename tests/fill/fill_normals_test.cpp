@@ -2,40 +2,28 @@
 // detector's labels turn a region over), a normal for every output point, and new normals on the
 // side the input file's own normals face.
 
+#include <algorithm>
 #include <cstddef>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "fill_scenes.h"
 #include "scanmend/detect/detect_holes.h"
 #include "scanmend/fill/fill_holes.h"
 #include "scanmend/io/ply.h"
 #include "scanmend/spatial/kd_tree.h"
 #include "support/data_path.h"
-#include "support/fixtures.h"
 
 namespace scanmend {
 namespace {
 
-struct SphereScene {
-  PointCloud cloud;
-  HoleDetectionResult holes;
-};
+using test::Punched;
 
-// A unit sphere with a ball hole at the north pole, its rim given as the hole's boundary; the
-// cloud keeps no normals.
-SphereScene punched_sphere() {
-  SphereScene s;
-  s.cloud = test::sample_sphere(6000, 1.f);
-  const Vec3f pole(0, 0, 1);
-  test::punch_ball_hole(s.cloud, pole, 0.3f);
+// The sphere-cap scene without the sampler's normals.
+Punched punched_sphere() {
+  Punched s = test::sphere_cap_scene();
   s.cloud.normals.clear();
-  Hole hole;
-  hole.center = Vec3f(0, 0, 0.955f);
-  hole.normal = Vec3f::UnitZ();
-  hole.radius = 0.3f;
-  for (Index i = 0; i < s.cloud.size(); ++i)
-    if ((s.cloud.positions[i] - pole).norm() < 0.3f + 0.05f) hole.boundary.push_back(i);
-  s.holes.holes.push_back(hole);
   return s;
 }
 
@@ -50,7 +38,7 @@ double outward_fraction(const std::vector<Vec3f>& positions, const std::vector<V
 TEST(FillNormals, GivenNormalsWithATurnedOverRegionAreMadeConsistent) {
   // The detector's inside/outside labels can turn whole regions of a scan with holes over
   // (bunny_scan: 33 % of its points); the preparation keeps their directions, not their signs.
-  SphereScene s = punched_sphere();
+  Punched s = punched_sphere();
   for (const Vec3f& p : s.cloud.positions)
     s.holes.oriented_normals.push_back(p.z() < -0.3f ? Vec3f(-p) : p);
   const double given =
@@ -63,7 +51,7 @@ TEST(FillNormals, GivenNormalsWithATurnedOverRegionAreMadeConsistent) {
 }
 
 TEST(FillNormals, AnInputWithoutNormalsGetsTheFillsNormalsNotZeros) {
-  const SphereScene s = punched_sphere();
+  const Punched s = punched_sphere();
   FillOptions opt;
   opt.method = FillMethod::Smooth;
   const FillResult r = fill_holes(s.cloud, s.holes, opt);
@@ -84,7 +72,7 @@ TEST(FillNormals, AnInputWithoutNormalsGetsTheFillsNormalsNotZeros) {
 TEST(FillNormals, NewNormalsFaceTheSideOfTheInputsOwnNormals) {
   // The file's normals face inward; the preparation turns them over to agree with the given
   // (outward) ones, and the output must still agree with the file.
-  SphereScene s = punched_sphere();
+  Punched s = punched_sphere();
   for (const Vec3f& p : s.cloud.positions) {
     s.cloud.normals.push_back(-p);
     s.holes.oriented_normals.push_back(p);

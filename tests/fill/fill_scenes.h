@@ -1,6 +1,6 @@
 #pragma once
 // Synthetic scenes of the fill tests: a repeated relief and a striped colour pattern on a height
-// field, with holes punched and described as the detector would describe them.
+// field, and a unit sphere, with holes punched and described as the detector would describe them.
 
 #include <cmath>
 #include <functional>
@@ -76,6 +76,23 @@ inline float mean_color_error(const PointCloud& added) {
 
 inline Punched relief_scene(const std::vector<Eigen::Vector2f>& centers) {
   return punch(sample_height_field(80, 80, 1.f, relief), centers, 5.f, relief);
+}
+
+/// A unit sphere of 6000 points with a ball hole of radius 0.3 at the north pole; the hole's
+/// boundary is every remaining point within 0.35 of the pole.
+inline Punched sphere_cap_scene() {
+  Punched p;
+  p.cloud = sample_sphere(6000, 1.f);
+  const Vec3f pole(0, 0, 1);
+  punch_ball_hole(p.cloud, pole, 0.3f);
+  Hole hole;
+  hole.center = Vec3f(0, 0, 0.955f);
+  hole.normal = Vec3f::UnitZ();
+  hole.radius = 0.3f;
+  for (Index i = 0; i < p.cloud.size(); ++i)
+    if ((p.cloud.positions[i] - pole).norm() < 0.3f + 0.05f) hole.boundary.push_back(i);
+  p.holes.holes.push_back(hole);
+  return p;
 }
 
 }  // namespace scanmend::test
