@@ -145,7 +145,6 @@ bool copy_context(const FillPreparation::Impl& s, const HoleSetup& h,
   if (!copy_fill(s, h, geometry, colors, options, rep, values)) {
     rep.geometry.used = false;
     rep.color = {};
-    harmonic_color = false;
     return false;
   }
   std::ostringstream why;
