@@ -14,6 +14,7 @@ struct DetectArgs {
   std::string input, output, marked;
   DetectOptions options;
   bool keep_outliers = false;
+  bool no_range_image = false;
 };
 
 int run_detect(DetectArgs& args, Session& session) {
@@ -21,6 +22,7 @@ int run_detect(DetectArgs& args, Session& session) {
   if (!args.marked.empty()) check_not_same_file(args.marked, args.input);
   ReadResult read = session.read_input(args.input);
   args.options.remove_outliers = !args.keep_outliers;
+  args.options.range_image_holes = !args.no_range_image;
   args.options.progress = session.progress();
 
   session.begin_stage("detect");
@@ -46,6 +48,12 @@ int run_detect(DetectArgs& args, Session& session) {
   session.info(std::to_string(result.holes.size()) + " hole(s) (" + std::to_string(rim_points) +
                " boundary points), border of " + std::to_string(result.border.size()) +
                " points; wrote " + args.output);
+  const DetectDiagnostics& diag = result.diagnostics;
+  if (diag.range_image)
+    session.info("depth frame of " + std::to_string(diag.image_size[0]) + " x " +
+                 std::to_string(diag.image_size[1]) + " pixels: " +
+                 std::to_string(diag.image_holes) + " hole(s) from its pixel lattice, " +
+                 std::to_string(diag.image_occlusions) + " occlusion shadow(s) left open");
   return kOk;
 }
 
@@ -72,6 +80,8 @@ Handler add_detect_command(CLI::App& app, Session& session) {
                   "Open-fan threshold in degrees for boundary points")
       ->check(CLI::Range(30.0f, 330.0f));
   sub->add_flag("--keep-outliers", args->keep_outliers, "Skip statistical outlier removal");
+  sub->add_flag("--no-range-image", args->no_range_image,
+                "Do not look for holes in the pixel lattice of a single-view depth frame");
   return [args, &session] { return run_detect(*args, session); };
 }
 

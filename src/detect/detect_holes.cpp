@@ -9,6 +9,7 @@
 
 #include "fronts.h"
 #include "hole_record.h"
+#include "image_holes.h"
 #include "outliers.h"
 #include "rim_curves.h"
 #include "rim_geometry.h"
@@ -431,6 +432,10 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   if (options.rim_curve_holes)
     detail::add_rim_curve_holes(pts, tree, graph, local6, fan, oriented, spacing.median_kth,
                                 r_curve, options, holes, in_border, diag);
+  // Depth frames: the gaps of the pixel lattice, down to two pixels wide.
+  if (options.range_image_holes)
+    detail::add_image_holes(pts, graph, fan, oriented, spacing.median_nn, options, holes, in_border,
+                            diag);
   // The border's membranes need not reach every point of it: complete it with the whole §5.4
   // curves (EMST cut at r_curve) of the boundary points it touches, less the holes' points.
   if (std::find(in_border.begin(), in_border.end(), 1) != in_border.end()) {

@@ -63,13 +63,17 @@ void finish_hole(Hole& hole, std::span<const Vec3f> pts, const OpenFanResult& fa
   }
   // The radius is the gap's inner radius: the 10th percentile of the boundary's distances to
   // the centre (the open-fan test also keeps a second row of points behind the rim).
-  {
-    std::vector<float> dists;
-    for (const Index p : boundary)
-      dists.push_back((pts[p] - hole.center).norm());
-    std::nth_element(dists.begin(), dists.begin() + long(dists.size() / 10), dists.end());
-    hole.radius = dists[dists.size() / 10];
-  }
+  hole.radius = inner_radius(pts, boundary, hole.center);
+}
+
+float inner_radius(std::span<const Vec3f> pts, std::span<const Index> boundary,
+                   const Vec3f& center) {
+  std::vector<float> dists;
+  for (const Index p : boundary)
+    dists.push_back((pts[p] - center).norm());
+  if (dists.empty()) return 0;
+  std::nth_element(dists.begin(), dists.begin() + long(dists.size() / 10), dists.end());
+  return dists[dists.size() / 10];
 }
 
 }  // namespace scanmend::detail

@@ -23,4 +23,9 @@ void finish_hole(Hole& hole, std::span<const Vec3f> pts, const OpenFanResult& fa
                  std::span<const Vec3f> oriented, const std::vector<Index>& boundary,
                  const PlaneFit& fit, float coverage, float saddle, bool two_sides);
 
+/// The gap's inner radius about `center`: the 10th percentile of the boundary's distances to it
+/// (the open-fan test also keeps a second row of points behind the rim).
+float inner_radius(std::span<const Vec3f> pts, std::span<const Index> boundary,
+                   const Vec3f& center);
+
 }  // namespace scanmend::detail

@@ -117,12 +117,18 @@ TEST(DetectHoles, FoldWithoutAHoleHasNone) {
 TEST(DetectHolesRealData, KinectRoundHoleIsFound) {
   SCANMEND_REQUIRE_DATA(path, "kinect_tabletop_rgb.ply");
   const PointCloud cloud = read_ply(path).cloud;
-  const auto r = detect_holes(cloud);
+  // The field and the rim curves alone (the frame's pixel lattice finds its smaller holes:
+  // range_image_test.cpp).
+  DetectOptions field;
+  field.range_image_holes = false;
+  const auto r = detect_holes(cloud, field);
   const Vec3f c(-0.19850f, -0.02812f, 0.66999f);
   ASSERT_EQ(r.holes.size(), 1u);
   EXPECT_EQ(matched(r, c, 0.02056f), 1);
   EXPECT_FALSE(r.border.empty());
-  EXPECT_TRUE(detect_holes(cloud, before_session5()).holes.empty());
+  DetectOptions before = before_session5();
+  before.range_image_holes = false;
+  EXPECT_TRUE(detect_holes(cloud, before).holes.empty());
 }
 
 }  // namespace

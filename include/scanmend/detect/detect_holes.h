@@ -148,6 +148,20 @@ struct DetectOptions {
   /// A rim curve is a hole only when its mean radius is at least this many rim spacings (the
   /// median 6th-neighbour distance of its points).
   float min_gap_spacings = 2.0f;
+  /// Depth frames (docs/detect.md, "Session 8: depth frames"): when the points are one view
+  /// seen from the origin on a pixel lattice (recover_range_image), the lattice's enclosed gaps
+  /// at least two pixels wide are holes too, unless their rim has fewer than min_hole_points
+  /// points or is mostly depth jumps (an occlusion shadow, `max_image_jump_share`). It finds
+  /// the small holes of RGB-D frames the field's cells cannot resolve (Kinect frame: 1 → 4 of
+  /// its 4 scored holes).
+  bool range_image_holes = true;
+  /// A gap whose rim polygon has at least this share of its length in depth jumps is an
+  /// occlusion, not a hole. Measured on the Kinect frame: its surface holes 0.00–0.48, its
+  /// occlusion shadows 0.72–1.00.
+  float max_image_jump_share = 0.6f;
+  /// A depth jump: consecutive rim points farther apart than this many median
+  /// nearest-neighbour distances.
+  float depth_jump_spacings = 6.0f;
   /// Report the outer border of open scans as a hole too (it is always in `border`).
   bool include_border = false;
   /// Statistical outlier removal (k = 16, 3 σ) before anything else; removed points are never
@@ -206,6 +220,10 @@ struct DetectDiagnostics {
   std::size_t curve_holes = 0;         ///< holes found as rim curves, not by a membrane
   std::size_t rejected_curves = 0;     ///< rim curves examined and found not to bound a hole
   std::size_t oriented_by_labels = 0;  ///< normals oriented directly by inside/outside labels
+  bool range_image = false;            ///< the points were recognised as one depth frame
+  int image_size[2] = {0, 0};          ///< its lattice, width × height pixels
+  std::size_t image_holes = 0;         ///< holes found as gaps of the frame's lattice
+  std::size_t image_occlusions = 0;    ///< gaps of the lattice rejected as occlusion shadows
   double seconds_spacing = 0, seconds_boundary = 0, seconds_field = 0, seconds_flood = 0,
          seconds_holes = 0, seconds_total = 0;
 };

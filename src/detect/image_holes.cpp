@@ -1,0 +1,75 @@
+#include "image_holes.h"
+
+#include <algorithm>
+
+#include "hole_record.h"
+#include "rim_geometry.h"
+#include "scanmend/detect/range_image.h"
+
+namespace scanmend::detail {
+
+void add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const OpenFanResult& fan,
+                     std::span<const Vec3f> oriented, float median_nn, const DetectOptions& options,
+                     std::vector<Hole>& holes, std::vector<char>& in_border,
+                     DetectDiagnostics& diag) {
+  const std::optional<RangeImage> image = recover_range_image(pts, graph);
+  if (!image) return;
+  diag.range_image = true;
+  diag.image_size[0] = image->width;
+  diag.image_size[1] = image->height;
+  const std::size_t found_before = holes.size();
+  for (const ImageGap& gap :
+       find_image_gaps(*image, pts, options.depth_jump_spacings * median_nn)) {
+    if (gap.rim.size() < std::max<std::size_t>(options.min_hole_points, 3)) {
+      ++diag.rejected_small;
+      continue;
+    }
+    if (gap.jump_share >= options.max_image_jump_share) {
+      ++diag.image_occlusions;
+      continue;
+    }
+    std::vector<Index> boundary = gap.rim;
+    std::sort(boundary.begin(), boundary.end());
+    const PlaneFit fit = fit_plane(pts, boundary);
+    float mean_radius = 0;
+    for (const Index p : boundary)
+      mean_radius += (pts[p] - fit.center).norm();
+    mean_radius /= float(boundary.size());
+    if (mean_radius > options.max_hole_radius) continue;
+    // A hole the field or the rim curves found already (they come first: their boundaries
+    // include the open-fan test's second rows): the same gap when it shares rim points or
+    // either centre lies inside the other's rim.
+    const bool known =
+        std::any_of(holes.begin(), holes.begin() + long(found_before), [&](const Hole& h) {
+          const float d = (h.center - fit.center).norm();
+          if (d < std::max(h.radius, mean_radius)) return true;
+          for (const Index p : boundary)
+            if (std::binary_search(h.boundary.begin(), h.boundary.end(), p)) return true;
+          return false;
+        });
+    if (known) continue;
+    Hole hole;
+    hole.center = fit.center;
+    hole.normal = fit.normal;
+    finish_hole(hole, pts, fan, oriented, boundary, fit, angular_coverage(pts, boundary, fit), 0.0f,
+                false);
+    // The lattice gives the centre and the loop exactly: the centroid of the gap's pixels on
+    // the rim's plane (the inner rim's centroid, which finish_hole takes, is a polygon's
+    // through 36 sectors, coarse on rims of 10–20 points), and the rim in its order around it.
+    const Vec3f ray = image->ray(gap.center_col, gap.center_row);
+    const float along = ray.dot(fit.normal);
+    if (std::abs(along) > 1e-6f * ray.norm()) {
+      hole.center = ray * (fit.center.dot(fit.normal) / along);
+      hole.radius = inner_radius(pts, boundary, hole.center);
+    }
+
+    hole.loop_order = gap.rim;
+    hole.closed = true;
+    for (const Index p : boundary)
+      in_border[p] = 0;
+    holes.push_back(std::move(hole));
+    ++diag.image_holes;
+  }
+}
+
+}  // namespace scanmend::detail

@@ -1,0 +1,218 @@
+// Depth frames (docs/detect.md, "Session 8: depth frames"): the pixel lattice of a single view
+// recovered from its points, its enclosed gaps, and the holes detect_holes takes from them.
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "scanmend/detect/detect_holes.h"
+#include "scanmend/detect/range_image.h"
+#include "scanmend/io/ply.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/knn_graph.h"
+#include "support/data_path.h"
+#include "support/fixtures.h"
+
+namespace scanmend {
+namespace {
+
+constexpr int kWidth = 160, kHeight = 120;
+constexpr float kPitch = 1.0f / 200.0f;  // a focal length of 200 pixels
+
+// Where the synthetic frame has no depth, and why.
+enum class Pixel { Valid, RoundHole, SquareHole, DroppedLine, Shadow, EdgeGap };
+
+// A tilted wall 2 m away seen by a 160 × 120 camera, with a box 1 m away in front of it and the
+// box's shadow (the projector's offset) a strip 3 pixels wide along its right side; a round
+// dropout of radius 4 pixels and a 2 × 2 one on the wall, a line of single dropped pixels, and a
+// gap at the image's edge.
+Pixel pixel_kind(int col, int row) {
+  const bool box = col >= 100 && col < 120 && row >= 30 && row < 70;
+  if (box) return Pixel::Valid;
+  if (col >= 120 && col < 123 && row >= 30 && row < 70) return Pixel::Shadow;
+  if (std::hypot(float(col - 40), float(row - 40)) < 4.0f) return Pixel::RoundHole;
+  if ((col == 60 || col == 61) && (row == 90 || row == 91)) return Pixel::SquareHole;
+  if (row == 100 && col >= 20 && col < 50) return Pixel::DroppedLine;
+  if (col < 6 && row >= 60 && row < 80) return Pixel::EdgeGap;
+  return Pixel::Valid;
+}
+
+Vec3f pixel_ray(int col, int row) {
+  return {(float(col) - 80.0f) * kPitch, (float(row) - 60.0f) * kPitch, 1.0f};
+}
+
+// Depth along the ray: the box's front face, or the wall z = 2 + 0.3 x.
+float pixel_depth(int col, int row) {
+  if (col >= 100 && col < 120 && row >= 30 && row < 70) return 1.0f;
+  const Vec3f d = pixel_ray(col, row);
+  return 2.0f / (1.0f - 0.3f * d.x());
+}
+
+PointCloud synthetic_frame() {
+  PointCloud c;
+  for (int row = 0; row < kHeight; ++row)
+    for (int col = 0; col < kWidth; ++col)
+      if (pixel_kind(col, row) == Pixel::Valid)
+        c.positions.push_back(pixel_depth(col, row) * pixel_ray(col, row));
+  return c;
+}
+
+Vec3f wall_point(float col, float row) {
+  const Vec3f d = pixel_ray(0, 0) + Vec3f(col * kPitch, row * kPitch, 0);
+  return (2.0f / (1.0f - 0.3f * d.x())) * d;
+}
+
+std::optional<RangeImage> recover(const PointCloud& c) {
+  const KdTree tree(c.positions);
+  return recover_range_image(c.positions, build_knn_graph(tree, 16));
+}
+
+TEST(RangeImage, RecoversTheLatticeOfADepthFrame) {
+  const PointCloud c = synthetic_frame();
+  const auto image = recover(c);
+  ASSERT_TRUE(image.has_value());
+  EXPECT_EQ(image->width, kWidth);
+  EXPECT_EQ(image->height, kHeight);
+  EXPECT_NEAR(image->pitch_u, kPitch, 1e-6f);
+  EXPECT_NEAR(image->pitch_v, kPitch, 1e-6f);
+  std::size_t filled = 0;
+  for (int row = 0; row < kHeight; ++row)
+    for (int col = 0; col < kWidth; ++col) {
+      const Index p = image->at(col, row);
+      ASSERT_EQ(p != kNoPixelPoint, pixel_kind(col, row) == Pixel::Valid) << col << ", " << row;
+      if (p == kNoPixelPoint) continue;
+      ++filled;
+      const Vec3f& q = c.positions[p];
+      EXPECT_NEAR(q.x() / q.z(), pixel_ray(col, row).x(), 1e-5f);
+      EXPECT_NEAR(q.y() / q.z(), pixel_ray(col, row).y(), 1e-5f);
+    }
+  EXPECT_EQ(filled, c.size());
+}
+
+TEST(RangeImage, CloudsThatAreNoFrameHaveNone) {
+  // Around the origin (z of both signs), and a random sampling in front of the camera.
+  EXPECT_FALSE(recover(test::sample_sphere(20000, 1.0f)).has_value());
+  EXPECT_FALSE(recover(test::sample_sphere(20000, 0.5f, Vec3f(0, 0, 3))).has_value());
+  // A frame moved away from its camera's origin is no longer on a lattice of x / z, y / z.
+  PointCloud moved = synthetic_frame();
+  for (Vec3f& p : moved.positions)
+    p += Vec3f(0.3f, -0.2f, 0.5f);
+  EXPECT_FALSE(recover(moved).has_value());
+}
+
+TEST(RangeImage, EnclosedGapsAreFoundAndShadowsMeasuredAsDepthJumps) {
+  const PointCloud c = synthetic_frame();
+  const auto image = recover(c);
+  ASSERT_TRUE(image.has_value());
+  // The wall's points are about 0.01 apart (2 m × 1/200), the box's 0.005.
+  const auto gaps = find_image_gaps(*image, c.positions, 0.05f);
+  // The round hole, the square one and the shadow; not the dropped line (one pixel wide, its
+  // neighbours bridge it) nor the gap at the image's edge (outside the frame).
+  ASSERT_EQ(gaps.size(), 3u);
+  std::size_t round_pixels = 0;
+  for (int row = 0; row < kHeight; ++row)
+    for (int col = 0; col < kWidth; ++col)
+      round_pixels += pixel_kind(col, row) == Pixel::RoundHole;
+  int round = 0, square = 0, shadow = 0;
+  for (const ImageGap& g : gaps) {
+    const Pixel kind = pixel_kind(int(std::lround(g.center_col)), int(std::lround(g.center_row)));
+    if (kind == Pixel::RoundHole) {
+      ++round;
+      EXPECT_EQ(g.pixels, round_pixels);
+      EXPECT_LT(g.jump_share, 0.01f);
+    } else if (kind == Pixel::SquareHole) {
+      ++square;
+      EXPECT_EQ(g.pixels, 4u);
+      EXPECT_EQ(g.rim.size(), 12u);
+      EXPECT_LT(g.jump_share, 0.01f);
+    } else if (kind == Pixel::Shadow) {
+      ++shadow;
+      // The box's edge and the wall, a metre apart: above the occlusion threshold.
+      EXPECT_GT(g.jump_share, DetectOptions{}.max_image_jump_share);
+    }
+    // The rim goes once around the gap: consecutive points are pixel neighbours (away from
+    // the shadow's depth jumps).
+    if (kind != Pixel::Shadow) {
+      for (std::size_t i = 0; i < g.rim.size(); ++i) {
+        EXPECT_LT((c.positions[g.rim[i]] - c.positions[g.rim[(i + 1) % g.rim.size()]]).norm(),
+                  0.035f);
+      }
+    }
+  }
+  EXPECT_EQ(round, 1);
+  EXPECT_EQ(square, 1);
+  EXPECT_EQ(shadow, 1);
+}
+
+TEST(DetectHoles, DepthFrameGapsAreHolesAndItsShadowIsNot) {
+  const PointCloud c = synthetic_frame();
+  const HoleDetectionResult r = detect_holes(c);
+  EXPECT_TRUE(r.diagnostics.range_image);
+  EXPECT_EQ(r.diagnostics.image_occlusions, 1u);
+  const Vec3f round = wall_point(40, 40), square = wall_point(60.5f, 90.5f);
+  int at_round = 0, at_square = 0;
+  for (const Hole& h : r.holes) {
+    at_round += (h.center - round).norm() < 0.5f * 0.04f;
+    at_square += (h.center - square).norm() < 0.5f * 0.015f;
+    // Nothing in the shadow, between the box's edge and the wall.
+    const Vec3f d = h.center / h.center.z();
+    EXPECT_FALSE(d.x() > pixel_ray(118, 0).x() && d.x() < pixel_ray(125, 0).x() &&
+                 d.y() > pixel_ray(0, 28).y() && d.y() < pixel_ray(0, 72).y())
+        << h.center.transpose();
+  }
+  EXPECT_EQ(at_round, 1);
+  // The 2 × 2 dropout has a rim of 12 points (≥ min_hole_points 8); the field's cells
+  // (1.5 spacings) do not resolve it.
+  EXPECT_EQ(at_square, 1);
+  DetectOptions without;
+  without.range_image_holes = false;
+  const HoleDetectionResult field_only = detect_holes(c, without);
+  EXPECT_FALSE(field_only.diagnostics.range_image);
+  int field_square = 0;
+  for (const Hole& h : field_only.holes)
+    field_square += (h.center - square).norm() < 0.5f * 0.015f;
+  EXPECT_EQ(field_square, 0);
+}
+
+struct TrueHole {
+  Vec3f center;
+  float radius;
+};
+
+TEST(DetectHolesRealData, KinectFrameSmallHolesAreFoundFromItsPixelLattice) {
+  SCANMEND_REQUIRE_DATA(path, "kinect_tabletop_rgb.ply");
+  const PointCloud cloud = read_ply(path).cloud;
+  const HoleDetectionResult r = detect_holes(cloud);
+  // The benchmark's truth (bench/fidelity/cases.py: boundary loops of the frame's image-plane
+  // mesh that are no occlusion outlines, mean radius ≥ 1.5 s), and its two minor loops.
+  const std::vector<TrueHole> scored = {{Vec3f(-0.19850f, -0.02812f, 0.66999f), 0.02056f},
+                                        {Vec3f(-0.24045f, -0.06626f, 0.60324f), 0.00524f},
+                                        {Vec3f(-0.41357f, 0.03947f, 0.75390f), 0.00809f},
+                                        {Vec3f(-0.38118f, 0.08060f, 0.69567f), 0.00543f}};
+  const std::vector<TrueHole> minor = {{Vec3f(0.10538f, 0.19472f, 0.53167f), 0.00224f},
+                                       {Vec3f(-0.23250f, -0.06772f, 0.60160f), 0.00253f}};
+  EXPECT_TRUE(r.diagnostics.range_image);
+  EXPECT_EQ(r.diagnostics.image_size[0], 602);
+  EXPECT_EQ(r.diagnostics.image_size[1], 448);
+  EXPECT_GE(r.diagnostics.image_occlusions, 20u);  // the objects' shadows
+  for (const TrueHole& t : scored) {
+    int n = 0;
+    for (const Hole& h : r.holes)
+      n += (h.center - t.center).norm() < 0.5f * t.radius;
+    EXPECT_EQ(n, 1) << t.center.transpose();
+  }
+  // Every other hole is one of the minor loops (the benchmark's matching rule).
+  for (const Hole& h : r.holes) {
+    bool known = false;
+    for (const TrueHole& t : scored)
+      known = known || (h.center - t.center).norm() < 0.5f * t.radius;
+    for (const TrueHole& t : minor)
+      known = known || (h.center - t.center).norm() < t.radius + 0.5f * h.radius;
+    EXPECT_TRUE(known) << h.center.transpose();
+  }
+  EXPECT_FALSE(r.border.empty());
+}
+
+}  // namespace
+}  // namespace scanmend
