@@ -432,13 +432,15 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   if (options.rim_curve_holes)
     detail::add_rim_curve_holes(pts, tree, graph, local6, fan, oriented, spacing.median_kth,
                                 r_curve, options, holes, in_border, diag);
-  // Depth frames: the gaps of the pixel lattice, down to two pixels wide.
-  if (options.range_image_holes)
-    detail::add_image_holes(pts, graph, fan, oriented, spacing.median_nn, options, holes, in_border,
-                            diag);
+  // Depth frames: the gaps of the pixel lattice, down to two pixels wide, and the frame's
+  // outline as its border.
+  const bool frame = options.range_image_holes &&
+                     detail::add_image_holes(pts, graph, fan, oriented, spacing.median_nn, options,
+                                             holes, in_border, diag);
   // The border's membranes need not reach every point of it: complete it with the whole §5.4
-  // curves (EMST cut at r_curve) of the boundary points it touches, less the holes' points.
-  if (std::find(in_border.begin(), in_border.end(), 1) != in_border.end()) {
+  // curves (EMST cut at r_curve) of the boundary points it touches, less the holes' points (a
+  // depth frame's outline is complete).
+  if (!frame && std::find(in_border.begin(), in_border.end(), 1) != in_border.end()) {
     std::vector<char> in_hole(n, 0);
     for (const Hole& hole : holes)
       for (const Index p : hole.boundary)

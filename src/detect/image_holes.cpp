@@ -8,12 +8,12 @@
 
 namespace scanmend::detail {
 
-void add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const OpenFanResult& fan,
+bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const OpenFanResult& fan,
                      std::span<const Vec3f> oriented, float median_nn, const DetectOptions& options,
                      std::vector<Hole>& holes, std::vector<char>& in_border,
                      DetectDiagnostics& diag) {
   const std::optional<RangeImage> image = recover_range_image(pts, graph);
-  if (!image) return;
+  if (!image) return false;
   diag.range_image = true;
   diag.image_size[0] = image->width;
   diag.image_size[1] = image->height;
@@ -65,11 +65,19 @@ void add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const Op
 
     hole.loop_order = gap.rim;
     hole.closed = true;
-    for (const Index p : boundary)
-      in_border[p] = 0;
     holes.push_back(std::move(hole));
     ++diag.image_holes;
   }
+  // The frame's border is its outline on the lattice, exactly (the membranes and §5.4 curves
+  // also take in the occlusion shadows' outlines: on the Kinect frame 37 % of that border lay
+  // within 2 s of the true one, 92 % of the outline's).
+  std::fill(in_border.begin(), in_border.end(), 0);
+  for (const Index p : frame_outline(*image))
+    in_border[p] = 1;
+  for (const Hole& h : holes)
+    for (const Index p : h.boundary)
+      in_border[p] = 0;
+  return true;
 }
 
 }  // namespace scanmend::detail

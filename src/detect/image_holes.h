@@ -12,11 +12,12 @@
 namespace scanmend::detail {
 
 /// When `pts` are one depth frame, appends its lattice's hole gaps that no hole in `holes`
-/// already covers to `holes` (working indices) and clears their points from `in_border`.
+/// already covers to `holes` (working indices), and makes `in_border` the frame's outline less
+/// every hole's boundary. Returns whether they are a frame.
 /// @param oriented  #P consistently oriented normals
 /// @param median_nn the median nearest-neighbour distance (the depth-jump unit)
 /// @param diag      range_image, image_size, image_holes, image_occlusions and rejected_small
-void add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const OpenFanResult& fan,
+bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const OpenFanResult& fan,
                      std::span<const Vec3f> oriented, float median_nn, const DetectOptions& options,
                      std::vector<Hole>& holes, std::vector<char>& in_border,
                      DetectDiagnostics& diag);

@@ -110,6 +110,43 @@ std::optional<RangeImage> recover_range_image(std::span<const Vec3f> pts, const 
   return image;
 }
 
+std::vector<Index> frame_outline(const RangeImage& image) {
+  const int w = image.width, h = image.height;
+  const auto at = [w](int x, int y) { return std::size_t(y) * std::size_t(w) + std::size_t(x); };
+  // The empty pixels reachable from the image's edge: the outside of the frame.
+  std::vector<char> outside(image.pixels.size(), 0);
+  std::vector<std::pair<int, int>> stack;
+  const auto visit = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= w || y >= h || outside[at(x, y)] ||
+        image.pixels[at(x, y)] != kNoPixelPoint)
+      return;
+    outside[at(x, y)] = 1;
+    stack.emplace_back(x, y);
+  };
+  for (int x = 0; x < w; ++x)
+    visit(x, 0), visit(x, h - 1);
+  for (int y = 0; y < h; ++y)
+    visit(0, y), visit(w - 1, y);
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    visit(x - 1, y), visit(x + 1, y), visit(x, y - 1), visit(x, y + 1);
+  }
+  std::vector<Index> out;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Index p = image.pixels[at(x, y)];
+      if (p == kNoPixelPoint) continue;
+      bool edge = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      for (int dy = -1; dy <= 1 && !edge; ++dy)
+        for (int dx = -1; dx <= 1 && !edge; ++dx)
+          edge = outside[at(x + dx, y + dy)];
+      if (edge) out.push_back(p);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<ImageGap> find_image_gaps(const RangeImage& image, std::span<const Vec3f> pts,
                                       float jump_length) {
   const int w = image.width, h = image.height;

@@ -145,6 +145,35 @@ TEST(RangeImage, EnclosedGapsAreFoundAndShadowsMeasuredAsDepthJumps) {
   EXPECT_EQ(shadow, 1);
 }
 
+// Whether pixel (col, row) is valid and 8-adjacent to a pixel of `kind`.
+bool next_to(int col, int row, Pixel kind) {
+  if (pixel_kind(col, row) != Pixel::Valid) return false;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int x = col + dx, y = row + dy;
+      if (x >= 0 && y >= 0 && x < kWidth && y < kHeight && pixel_kind(x, y) == kind) return true;
+    }
+  return false;
+}
+
+TEST(RangeImage, OutlineIsTheImagesEdgeAndTheGapsOpenToIt) {
+  const PointCloud c = synthetic_frame();
+  const auto image = recover(c);
+  ASSERT_TRUE(image.has_value());
+  const std::vector<Index> outline = frame_outline(*image);
+  std::vector<char> on(c.size(), 0);
+  for (const Index p : outline)
+    on[p] = 1;
+  for (int row = 0; row < kHeight; ++row)
+    for (int col = 0; col < kWidth; ++col) {
+      const Index p = image->at(col, row);
+      if (p == kNoPixelPoint) continue;
+      const bool edge = col == 0 || row == 0 || col == kWidth - 1 || row == kHeight - 1 ||
+                        next_to(col, row, Pixel::EdgeGap);
+      EXPECT_EQ(bool(on[p]), edge) << col << ", " << row;
+    }
+}
+
 TEST(DetectHoles, DepthFrameGapsAreHolesAndItsShadowIsNot) {
   const PointCloud c = synthetic_frame();
   const HoleDetectionResult r = detect_holes(c);
@@ -165,6 +194,10 @@ TEST(DetectHoles, DepthFrameGapsAreHolesAndItsShadowIsNot) {
   // The 2 × 2 dropout has a rim of 12 points (≥ min_hole_points 8); the field's cells
   // (1.5 spacings) do not resolve it.
   EXPECT_EQ(at_square, 1);
+  // The border is the frame's outline (no hole's rim lies on it here).
+  const auto image = recover(c);
+  ASSERT_TRUE(image.has_value());
+  EXPECT_EQ(r.border, frame_outline(*image));
   DetectOptions without;
   without.range_image_holes = false;
   const HoleDetectionResult field_only = detect_holes(c, without);

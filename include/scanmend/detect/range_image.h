@@ -63,6 +63,10 @@ struct ImageGap {
   float jump_share = 0;
 };
 
+/// The frame's outline: the points of the valid pixels on the image's edge or 8-adjacent to an
+/// empty pixel connected to it (4-connected through empty pixels), increasing.
+std::vector<Index> frame_outline(const RangeImage& image);
+
 /// The frame's enclosed gaps, in the order of their first pixel (row-major).
 std::vector<ImageGap> find_image_gaps(const RangeImage& image, std::span<const Vec3f> pts,
                                       float jump_length);
