@@ -1,6 +1,7 @@
 #include "image_holes.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "hole_record.h"
 #include "rim_geometry.h"
@@ -17,15 +18,38 @@ bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const Op
   diag.range_image = true;
   diag.image_size[0] = image->width;
   diag.image_size[1] = image->height;
+  const float jump_length = options.depth_jump_spacings * median_nn;
+  std::vector<Index> shadow_rims;
+  // A hole of a depth frame is seen as missing pixels. One the field or the §5.4 curves found
+  // behind a nearer surface (the pixel of its centre holds a point more than a depth jump in
+  // front of it) is the region that surface hides: an occlusion, not a hole.
+  const auto occluded = [&](const Hole& h) {
+    if (!(h.center.z() > 0)) return false;
+    const float col = (h.center.x() / h.center.z() - image->u0) / image->pitch_u;
+    const float row = (h.center.y() / h.center.z() - image->v0) / image->pitch_v;
+    const long c = std::lround(col), r = std::lround(row);
+    if (c < 0 || r < 0 || c >= image->width || r >= image->height) return false;
+    const Index p = image->at(int(c), int(r));
+    return p != kNoPixelPoint && pts[p].norm() < h.center.norm() - jump_length;
+  };
+  for (auto it = holes.begin(); it != holes.end();) {
+    if (!occluded(*it)) {
+      ++it;
+      continue;
+    }
+    ++diag.image_occlusions;
+    shadow_rims.insert(shadow_rims.end(), it->boundary.begin(), it->boundary.end());
+    it = holes.erase(it);
+  }
   const std::size_t found_before = holes.size();
-  for (const ImageGap& gap :
-       find_image_gaps(*image, pts, options.depth_jump_spacings * median_nn)) {
+  for (const ImageGap& gap : find_image_gaps(*image, pts, jump_length)) {
     if (gap.rim.size() < std::max<std::size_t>(options.min_hole_points, 3)) {
       ++diag.rejected_small;
       continue;
     }
     if (gap.jump_share >= options.max_image_jump_share) {
       ++diag.image_occlusions;
+      shadow_rims.insert(shadow_rims.end(), gap.rim.begin(), gap.rim.end());
       continue;
     }
     std::vector<Index> boundary = gap.rim;
@@ -68,11 +92,15 @@ bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const Op
     holes.push_back(std::move(hole));
     ++diag.image_holes;
   }
-  // The frame's border is its outline on the lattice, exactly (the membranes and §5.4 curves
-  // also take in the occlusion shadows' outlines: on the Kinect frame 37 % of that border lay
-  // within 2 s of the true one, 92 % of the outline's).
+  // The frame's border is where its surface ends without a hole: its outline on the lattice
+  // and the rims of its occlusion shadows (the surface is cut there; the filler keeps its
+  // patches away from both). The membranes and §5.4 curves found those only in part: on the
+  // Kinect frame 37 % of their border lay within 2 s of the outline, and border recall was
+  // 0.606 against the lattice's 0.998.
   std::fill(in_border.begin(), in_border.end(), 0);
   for (const Index p : frame_outline(*image))
+    in_border[p] = 1;
+  for (const Index p : shadow_rims)
     in_border[p] = 1;
   for (const Hole& h : holes)
     for (const Index p : h.boundary)

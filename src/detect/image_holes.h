@@ -12,8 +12,8 @@
 namespace scanmend::detail {
 
 /// When `pts` are one depth frame, appends its lattice's hole gaps that no hole in `holes`
-/// already covers to `holes` (working indices), and makes `in_border` the frame's outline less
-/// every hole's boundary. Returns whether they are a frame.
+/// already covers to `holes` (working indices), and makes `in_border` the frame's outline and
+/// its occlusion shadows' rims, less every hole's boundary. Returns whether they are a frame.
 /// @param oriented  #P consistently oriented normals
 /// @param median_nn the median nearest-neighbour distance (the depth-jump unit)
 /// @param diag      range_image, image_size, image_holes, image_occlusions and rejected_small

@@ -1,6 +1,7 @@
 // Depth frames (docs/detect.md, "Session 8: depth frames"): the pixel lattice of a single view
 // recovered from its points, its enclosed gaps, and the holes detect_holes takes from them.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -174,30 +175,49 @@ TEST(RangeImage, OutlineIsTheImagesEdgeAndTheGapsOpenToIt) {
     }
 }
 
+// The image column and row a point projects to.
+Eigen::Vector2f pixel_of(const Vec3f& p) {
+  return {p.x() / p.z() / kPitch + 80.0f, p.y() / p.z() / kPitch + 60.0f};
+}
+
 TEST(DetectHoles, DepthFrameGapsAreHolesAndItsShadowIsNot) {
   const PointCloud c = synthetic_frame();
   const HoleDetectionResult r = detect_holes(c);
   EXPECT_TRUE(r.diagnostics.range_image);
-  EXPECT_EQ(r.diagnostics.image_occlusions, 1u);
   const Vec3f round = wall_point(40, 40), square = wall_point(60.5f, 90.5f);
   int at_round = 0, at_square = 0;
   for (const Hole& h : r.holes) {
     at_round += (h.center - round).norm() < 0.5f * 0.04f;
     at_square += (h.center - square).norm() < 0.5f * 0.015f;
-    // Nothing in the shadow, between the box's edge and the wall.
-    const Vec3f d = h.center / h.center.z();
-    EXPECT_FALSE(d.x() > pixel_ray(118, 0).x() && d.x() < pixel_ray(125, 0).x() &&
-                 d.y() > pixel_ray(0, 28).y() && d.y() < pixel_ray(0, 72).y())
-        << h.center.transpose();
+    // Nothing in the shadow, nor in the part of the wall the box hides.
+    const Eigen::Vector2f px = pixel_of(h.center);
+    EXPECT_FALSE(px.x() > 97 && px.x() < 126 && px.y() > 27 && px.y() < 73) << h.center.transpose();
   }
   EXPECT_EQ(at_round, 1);
   // The 2 × 2 dropout has a rim of 12 points (≥ min_hole_points 8); the field's cells
   // (1.5 spacings) do not resolve it.
   EXPECT_EQ(at_square, 1);
-  // The border is the frame's outline (no hole's rim lies on it here).
+  // The shadow's gap, and the wall's gap behind the box, which the field finds as a hole of the
+  // wall's sheet: its centre's pixel shows the box in front of it.
+  EXPECT_EQ(r.diagnostics.image_occlusions, 2u);
+  // The border: the frame's outline, the shadow's rim, and nothing near the holes.
   const auto image = recover(c);
   ASSERT_TRUE(image.has_value());
-  EXPECT_EQ(r.border, frame_outline(*image));
+  const std::vector<Index> outline = frame_outline(*image);
+  EXPECT_TRUE(std::includes(r.border.begin(), r.border.end(), outline.begin(), outline.end()));
+  for (const ImageGap& g : find_image_gaps(*image, c.positions, 0.05f)) {
+    std::vector<Index> rim = g.rim;
+    std::sort(rim.begin(), rim.end());
+    const bool shadow = g.jump_share >= DetectOptions{}.max_image_jump_share;
+    const bool on_border = std::includes(r.border.begin(), r.border.end(), rim.begin(), rim.end());
+    EXPECT_EQ(on_border, shadow);
+  }
+  for (const Index p : r.border) {
+    const Eigen::Vector2f px = pixel_of(c.positions[p]);
+    const bool near_box = px.x() > 97 && px.x() < 126 && px.y() > 27 && px.y() < 73;
+    EXPECT_TRUE(near_box || std::binary_search(outline.begin(), outline.end(), p))
+        << px.transpose();
+  }
   DetectOptions without;
   without.range_image_holes = false;
   const HoleDetectionResult field_only = detect_holes(c, without);

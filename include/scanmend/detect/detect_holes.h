@@ -223,17 +223,20 @@ struct DetectDiagnostics {
   bool range_image = false;            ///< the points were recognised as one depth frame
   int image_size[2] = {0, 0};          ///< its lattice, width × height pixels
   std::size_t image_holes = 0;         ///< holes found as gaps of the frame's lattice
-  std::size_t image_occlusions = 0;    ///< gaps of the lattice rejected as occlusion shadows
+  /// gaps of the lattice rejected as occlusion shadows, and holes found behind a nearer surface
+  std::size_t image_occlusions = 0;
   double seconds_spacing = 0, seconds_boundary = 0, seconds_field = 0, seconds_flood = 0,
          seconds_holes = 0, seconds_total = 0;
 };
 
 struct HoleDetectionResult {
-  std::vector<Hole> holes;    ///< by decreasing radius; ids 0.. in that order
-  std::vector<Index> border;  ///< outer border points of an open scan, increasing (not holes)
-  float spacing = 0;          ///< sampling spacing used (median 6th-neighbour distance)
-  float mean_nn = 0;          ///< mean nearest-neighbour distance (the benchmark's s)
-  float cell_size = 0;        ///< grid cell size used
+  std::vector<Hole> holes;  ///< by decreasing radius; ids 0.. in that order
+  /// Outer border points of an open scan, increasing (not holes); of a depth frame, also the
+  /// rims of its occlusion shadows.
+  std::vector<Index> border;
+  float spacing = 0;    ///< sampling spacing used (median 6th-neighbour distance)
+  float mean_nn = 0;    ///< mean nearest-neighbour distance (the benchmark's s)
+  float cell_size = 0;  ///< grid cell size used
   /// #P unit normals consistently oriented outward by the inside/outside labelling of the flood
   /// (propagated along neighbours where the labels do not decide); outliers get (0, 0, 0).
   std::vector<Vec3f> oriented_normals;
