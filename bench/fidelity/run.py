@@ -384,7 +384,8 @@ class Bench:
                 st = os.path.join(sdir, f"{cmd}_{n}_stats.json")
                 outp = os.path.join(sdir, f"{cmd}_{n}.ply")
                 if cmd == "info":
-                    r = self.sm("info", f, stats=st, outputs=[st], timeout=300)
+                    # Reading and the spacing only: the detect row times the detector.
+                    r = self.sm("info", f, "--no-holes", stats=st, outputs=[st], timeout=300)
                 elif cmd == "detect":
                     r = self.sm("detect", f, "-o", holes, stats=st, outputs=[holes], timeout=300)
                 elif cmd == "fill":

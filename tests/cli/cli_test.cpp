@@ -134,6 +134,21 @@ TEST(Cli, InfoReportsTheSample) {
   EXPECT_TRUE(j["normals"].get<bool>());
   EXPECT_GT(j["spacing"]["mean_nn"].get<double>(), 0.3);
   EXPECT_LT(j["spacing"]["mean_nn"].get<double>(), 1.0);
+  // The holes `detect` finds (issue 3), and none looked for with --no-holes.
+  const CliRun d = run_cli("detect " + sample() + " -o " + (dir / "h.json").string(), dir);
+  ASSERT_EQ(d.code, 0) << d.err;
+  std::ifstream in(dir / "h.json");
+  const auto detected = nlohmann::json::parse(in);
+  EXPECT_EQ(j["holes"]["holes"].get<std::size_t>(), detected["holes"].size());
+  EXPECT_EQ(j["holes"]["border_points"].get<std::size_t>(), detected["border"].size());
+  EXPECT_TRUE(j["holes"]["depth_frame"].is_null());
+  const CliRun plain = run_cli("info " + sample(), dir);
+  EXPECT_NE(plain.out.find("holes:      " + std::to_string(detected["holes"].size()) + " "),
+            std::string::npos)
+      << plain.out;
+  const CliRun skip = run_cli("info --json --no-holes " + sample(), dir);
+  ASSERT_EQ(skip.code, 0) << skip.err;
+  EXPECT_TRUE(nlohmann::json::parse(skip.out)["holes"].is_null());
 }
 
 TEST(Cli, NormalsConvertAndStatsWriteOutputsQuietly) {
