@@ -8,6 +8,38 @@
 #include "scanmend/detect/range_image.h"
 
 namespace scanmend::detail {
+namespace {
+
+// A hole of a depth frame is seen as missing pixels. One the field or the §5.4 curves found
+// behind a nearer surface (the pixel of its centre holds a point more than a depth jump in
+// front of it) is the region that surface hides: an occlusion, not a hole. Removes those from
+// `holes`, counts them in `dropped` and returns their boundary points.
+std::vector<Index> drop_occluded_holes(const RangeImage& image, std::span<const Vec3f> pts,
+                                       float jump_length, std::vector<Hole>& holes,
+                                       std::size_t& dropped) {
+  const auto occluded = [&](const Hole& h) {
+    if (!(h.center.z() > 0)) return false;
+    const long c = std::lround((h.center.x() / h.center.z() - image.u0) / image.pitch_u);
+    const long r = std::lround((h.center.y() / h.center.z() - image.v0) / image.pitch_v);
+    if (c < 0 || r < 0 || c >= image.width || r >= image.height) return false;
+    const Index p = image.at(int(c), int(r));
+    return p != kNoPixelPoint && pts[p].norm() < h.center.norm() - jump_length;
+  };
+  std::vector<Index> rims;
+  std::vector<Hole> kept;
+  for (Hole& h : holes) {
+    if (occluded(h)) {
+      ++dropped;
+      rims.insert(rims.end(), h.boundary.begin(), h.boundary.end());
+    } else {
+      kept.push_back(std::move(h));
+    }
+  }
+  holes = std::move(kept);
+  return rims;
+}
+
+}  // namespace
 
 bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const OpenFanResult& fan,
                      std::span<const Vec3f> oriented, float median_nn, const DetectOptions& options,
@@ -19,28 +51,8 @@ bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const Op
   diag.image_size[0] = image->width;
   diag.image_size[1] = image->height;
   const float jump_length = options.depth_jump_spacings * median_nn;
-  std::vector<Index> shadow_rims;
-  // A hole of a depth frame is seen as missing pixels. One the field or the §5.4 curves found
-  // behind a nearer surface (the pixel of its centre holds a point more than a depth jump in
-  // front of it) is the region that surface hides: an occlusion, not a hole.
-  const auto occluded = [&](const Hole& h) {
-    if (!(h.center.z() > 0)) return false;
-    const float col = (h.center.x() / h.center.z() - image->u0) / image->pitch_u;
-    const float row = (h.center.y() / h.center.z() - image->v0) / image->pitch_v;
-    const long c = std::lround(col), r = std::lround(row);
-    if (c < 0 || r < 0 || c >= image->width || r >= image->height) return false;
-    const Index p = image->at(int(c), int(r));
-    return p != kNoPixelPoint && pts[p].norm() < h.center.norm() - jump_length;
-  };
-  for (auto it = holes.begin(); it != holes.end();) {
-    if (!occluded(*it)) {
-      ++it;
-      continue;
-    }
-    ++diag.image_occlusions;
-    shadow_rims.insert(shadow_rims.end(), it->boundary.begin(), it->boundary.end());
-    it = holes.erase(it);
-  }
+  std::vector<Index> shadow_rims =
+      drop_occluded_holes(*image, pts, jump_length, holes, diag.image_occlusions);
   const std::size_t found_before = holes.size();
   for (const ImageGap& gap : find_image_gaps(*image, pts, jump_length)) {
     if (gap.rim.size() < std::max<std::size_t>(options.min_hole_points, 3)) {
@@ -86,7 +98,6 @@ bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const Op
       hole.center = ray * (fit.center.dot(fit.normal) / along);
       hole.radius = inner_radius(pts, boundary, hole.center);
     }
-
     hole.loop_order = gap.rim;
     hole.closed = true;
     holes.push_back(std::move(hole));
