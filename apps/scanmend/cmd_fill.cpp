@@ -185,6 +185,9 @@ Handler add_fill_command(CLI::App& app, Session& session) {
       ->check(CLI::Range(0.0f, 100.0f));
   sub->add_flag("--rim-spline-gcv", o.cross_validate_hole_spline,
                 "Smooth the hole's surface by cross-validation (depth cameras' quantised frames)");
+  sub->add_flag(
+      "!--off-lattice", o.depth_frame_lattice,
+      "Keep a depth frame's new points where the fill puts them, not on its pixel lattice");
   sub->add_option("--top", o.candidates.top, "Candidates kept per channel in the report")
       ->check(CLI::PositiveNumber);
   return [args, &session] { return run_fill(*args, session); };

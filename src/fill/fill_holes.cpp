@@ -291,6 +291,14 @@ FillResult fill_holes(const FillPreparation& prep, const FillOptions& options) {
   }
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+  // A depth frame's new points on its pixel lattice, hole by hole in order (a pixel two holes'
+  // fills cover goes to the first).
+  if (options.depth_frame_lattice)
+    if (const auto image = recover_range_image(s.cloud.positions, s.graph)) {
+      std::vector<char> claimed(image->pixels.size(), 0);
+      for (HoleOutput& o : outputs)
+        resample_on_lattice(*image, claimed, o);
+    }
   for (HoleOutput& o : outputs) {
     PointCloud part;
     part.positions = std::move(o.positions);

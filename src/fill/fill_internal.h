@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "scanmend/detect/range_image.h"
 #include "scanmend/fill/fill_holes.h"
 #include "scanmend/fill/fill_preparation.h"
 #include "scanmend/fill/resample.h"
@@ -167,6 +168,12 @@ struct HoleOutput {
   std::vector<Vec3f> positions, normals, colors;
   HoleFillReport report;
 };
+
+/// Replaces a hole's new points (`out`) by one on each empty pixel of a depth frame's lattice
+/// that they cover (docs/fill.md, "Session 8: depth frames"): on the pixel's ray, where the plane
+/// of the new points around it crosses it, with their weighted normal and colour. Pixels set in
+/// `claimed` (#pixels; by earlier holes) are skipped, and the ones used are set.
+void resample_on_lattice(const RangeImage& image, std::vector<char>& claimed, HoleOutput& out);
 
 /// Fills what the hole's first fill (`out`) left open, for up to FillOptions::cover_rounds − 1
 /// more rounds (docs/fill.md, "Covering the remainder"): the rim points and new points whose

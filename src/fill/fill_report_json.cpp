@@ -91,6 +91,7 @@ nlohmann::json fill_report_to_json(const FillResult& result, const PointCloud& c
          {"remainder_patches", h.remainder_patches},
          {"remainder_points", h.remainder_points},
          {"remainder_seconds", h.remainder_seconds},
+         {"on_lattice", h.on_lattice},
          {"seconds", h.seconds}});
   return {{"points_added", result.added.size()}, {"seconds", result.seconds}, {"holes", holes}};
 }

@@ -39,28 +39,25 @@ Pixel pixel_kind(int col, int row) {
   return Pixel::Valid;
 }
 
-Vec3f pixel_ray(int col, int row) {
-  return {(float(col) - 80.0f) * kPitch, (float(row) - 60.0f) * kPitch, 1.0f};
+Vec3f pixel_ray(float col, float row) {
+  return test::depth_frame_ray(kWidth, kHeight, kPitch, col, row);
 }
 
 // Depth along the ray: the box's front face, or the wall z = 2 + 0.3 x.
 float pixel_depth(int col, int row) {
   if (col >= 100 && col < 120 && row >= 30 && row < 70) return 1.0f;
-  const Vec3f d = pixel_ray(col, row);
+  const Vec3f d = pixel_ray(float(col), float(row));
   return 2.0f / (1.0f - 0.3f * d.x());
 }
 
 PointCloud synthetic_frame() {
-  PointCloud c;
-  for (int row = 0; row < kHeight; ++row)
-    for (int col = 0; col < kWidth; ++col)
-      if (pixel_kind(col, row) == Pixel::Valid)
-        c.positions.push_back(pixel_depth(col, row) * pixel_ray(col, row));
-  return c;
+  return test::sample_depth_frame(kWidth, kHeight, kPitch, pixel_depth, [](int col, int row) {
+    return pixel_kind(col, row) == Pixel::Valid;
+  });
 }
 
 Vec3f wall_point(float col, float row) {
-  const Vec3f d = pixel_ray(0, 0) + Vec3f(col * kPitch, row * kPitch, 0);
+  const Vec3f d = pixel_ray(col, row);
   return (2.0f / (1.0f - 0.3f * d.x())) * d;
 }
 
@@ -85,8 +82,8 @@ TEST(RangeImage, RecoversTheLatticeOfADepthFrame) {
       if (p == kNoPixelPoint) continue;
       ++filled;
       const Vec3f& q = c.positions[p];
-      EXPECT_NEAR(q.x() / q.z(), pixel_ray(col, row).x(), 1e-5f);
-      EXPECT_NEAR(q.y() / q.z(), pixel_ray(col, row).y(), 1e-5f);
+      EXPECT_NEAR(q.x() / q.z(), pixel_ray(float(col), float(row)).x(), 1e-5f);
+      EXPECT_NEAR(q.y() / q.z(), pixel_ray(float(col), float(row)).y(), 1e-5f);
     }
   EXPECT_EQ(filled, c.size());
 }

@@ -112,4 +112,20 @@ std::vector<Index> add_uniform_outliers(PointCloud& cloud, std::size_t count, fl
   return idx;
 }
 
+Vec3f depth_frame_ray(int width, int height, float pitch, float col, float row) {
+  return {(col - 0.5f * float(width)) * pitch, (row - 0.5f * float(height)) * pitch, 1.0f};
+}
+
+PointCloud sample_depth_frame(int width, int height, float pitch,
+                              const std::function<float(int, int)>& depth,
+                              const std::function<bool(int, int)>& keep) {
+  PointCloud c;
+  for (int row = 0; row < height; ++row)
+    for (int col = 0; col < width; ++col)
+      if (keep(col, row))
+        c.positions.push_back(depth(col, row) *
+                              depth_frame_ray(width, height, pitch, float(col), float(row)));
+  return c;
+}
+
 }  // namespace scanmend::test

@@ -25,6 +25,16 @@ PointCloud sample_cylinder(int n_around, int n_along, float r, float height);
 PointCloud sample_height_field(int nx, int ny, float spacing,
                                const std::function<float(float, float)>& h);
 
+/// The viewing ray (u, v, 1) of pixel (col, row) of a depth camera at the origin looking along
+/// +z, `width` × `height` pixels of pitch `pitch` (1 / focal length) about the image's centre.
+Vec3f depth_frame_ray(int width, int height, float pitch, float col, float row);
+
+/// One depth frame of such a camera: the point depth(col, row) · ray for every pixel with
+/// keep(col, row), row by row (no normals).
+PointCloud sample_depth_frame(int width, int height, float pitch,
+                              const std::function<float(int, int)>& depth,
+                              const std::function<bool(int, int)>& keep);
+
 /// Removes the points within `radius` of `center`; returns the removed points.
 PointCloud punch_ball_hole(PointCloud& cloud, const Vec3f& center, float radius);
 

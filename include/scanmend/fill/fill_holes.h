@@ -58,6 +58,9 @@ struct HoleFillReport {
   std::size_t remainder_points = 0;   ///< points those patches added (part of points_added)
   double remainder_seconds = 0;       ///< time of the rounds after the first (part of seconds)
   float sample_spacing = 0;           ///< rim nearest-neighbour spacing used for the new samples
+  /// The new points were moved onto the empty pixels of a depth frame's lattice
+  /// (FillOptions::depth_frame_lattice); the counts above are those before.
+  bool on_lattice = false;
   double seconds = 0;
 };
 

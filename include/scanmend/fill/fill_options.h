@@ -111,6 +111,11 @@ struct FillOptions {
   /// Open points this close (× spacing) are one loop; loops of fewer points are left.
   float open_link_spacings = 3.0f;
   std::size_t min_open_points = 6;
+  /// When the input is one depth frame (recover_range_image: points in camera coordinates on a
+  /// pixel lattice), each hole's new points become one point per empty pixel they cover, on the
+  /// pixel's ray (docs/fill.md, "Session 8: depth frames"): the output stays a frame, at the
+  /// sensor's own density, with nothing stacked on the input.
+  bool depth_frame_lattice = true;
   /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
   std::size_t max_spline_points = 400;
   ProgressCallback progress;  ///< stage "fill", one step per hole
