@@ -432,8 +432,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   if (options.rim_curve_holes)
     detail::add_rim_curve_holes(pts, tree, graph, local6, fan, oriented, spacing.median_kth,
                                 r_curve, options, holes, in_border, diag);
-  // Depth frames: the gaps of the pixel lattice, down to two pixels wide, and the frame's
-  // outline as its border.
+  // Depth frames: the gaps of the pixel lattice, down to two pixels wide; the holes above that
+  // lie behind a nearer surface dropped; the outline and the occlusions' rims as the border.
   const bool frame = options.range_image_holes &&
                      detail::add_image_holes(pts, graph, fan, oriented, spacing.median_nn, options,
                                              holes, in_border, diag);

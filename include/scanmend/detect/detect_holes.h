@@ -151,9 +151,11 @@ struct DetectOptions {
   /// Depth frames (docs/detect.md, "Session 8: depth frames"): when the points are one view
   /// seen from the origin on a pixel lattice (recover_range_image), the lattice's enclosed gaps
   /// at least two pixels wide are holes too, unless their rim has fewer than min_hole_points
-  /// points or is mostly depth jumps (an occlusion shadow, `max_image_jump_share`). It finds
-  /// the small holes of RGB-D frames the field's cells cannot resolve (Kinect frame: 1 → 4 of
-  /// its 4 scored holes).
+  /// points or is mostly depth jumps (an occlusion shadow, `max_image_jump_share`); a hole
+  /// found above whose centre lies behind a nearer surface of the frame is dropped, and the
+  /// border becomes the frame's outline and its occlusions' rims. It finds the small holes of
+  /// RGB-D frames the field's cells cannot resolve (Kinect frame: 1 → 4 of its 4 scored holes,
+  /// border recall 0.606 → 0.998).
   bool range_image_holes = true;
   /// A gap whose rim polygon has at least this share of its length in depth jumps is an
   /// occlusion, not a hole. Measured on the Kinect frame: its surface holes 0.00–0.48, its
