@@ -226,9 +226,19 @@ def build_fill_case(out, src, name, seed, n_holes=4, noise=0.0, kind="geometry",
         removed_rgb=src.rgb[rem] if src.rgb is not None else np.zeros((0, 3)),
         mesh_xyz=src.xyz, mesh_faces=src.faces, full_xyz=noisy)
     border = []
+    source_holes = []
     if src.loops:
         big = max(src.loops, key=len)
         border = [int(i) for i in new_index[big] if i >= 0]
+        # The holes the source had before the punching (a real scan's own, the dragon's 407):
+        # in the input too, but without a true surface to score a fill of them on.
+        for loop in src.loops:
+            if loop is big:
+                continue
+            p = src.xyz[loop]
+            c = p.mean(0)
+            source_holes.append({"center": list(map(float, c)),
+                                 "radius": float(np.linalg.norm(p - c, axis=1).mean())})
     truth = {"name": name, "kind": kind, "points": int(len(kept)), "spacing": s_in,
              "diag": src.diag, "noise_sigma_over_s": noise, "has_color": src.rgb is not None,
              "orient": orient, "seed": seed,
@@ -236,7 +246,7 @@ def build_fill_case(out, src, name, seed, n_holes=4, noise=0.0, kind="geometry",
                         "radius": h["radius"], "normal": list(map(float, h["normal"])),
                         "rim": [int(i) for i in h["rim"]], "removed": int(len(h["removed"]))}
                        for h in holes],
-             "border_rim": border, "minor_holes": []}
+             "border_rim": border, "minor_holes": [], "source_holes": source_holes}
     json.dump(truth, open(os.path.join(out, "truth.json"), "w"))
     json.dump(_holes_json(len(kept), s_in, holes, border),
               open(os.path.join(out, "holes_truth.json"), "w"))

@@ -207,6 +207,16 @@ def true_hole_of(truth, xyz, reach=1.5):
     return np.where(rel[np.arange(len(xyz)), best] <= reach, ids, -1)
 
 
+def in_source_hole(truth, xyz, reach=1.5):
+    """For each point, whether it lies within `reach` radii of the centre of one of the holes the
+    case's source had before its holes were punched (truth["source_holes"])."""
+    holes = truth.get("source_holes", [])
+    inside = np.zeros(len(xyz), bool)
+    for h in holes:
+        inside |= np.linalg.norm(xyz - np.asarray(h["center"]), axis=1) <= reach * h["radius"]
+    return inside
+
+
 def fill_metrics(ctx, new_xyz, new_rgb, new_hole, geometry=True):
     """Per-hole and pooled fill metrics of one method's new points (positions, colours or None,
     hole ids). geometry=False for the colour baselines (oracle positions)."""

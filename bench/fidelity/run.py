@@ -214,7 +214,9 @@ class Bench:
         # "scanmend" is what copying context adds, or costs, on each case.
         # scanmend_detected is what `scanmend fill INPUT` alone does: its own detection, then
         # the fill; its new points are scored against the true hole each lies in (holes it did
-        # not find stay open, false ones add points outside every true hole).
+        # not find stay open, false ones add points outside every true hole). Points filling a
+        # hole the source had before the punching (a real scan's own) are not scored: the case
+        # has no true surface there (their count is the row's `source_hole_points`).
         variants = [("scanmend", ["--holes", holes])] + (
             [("scanmend_donor", ["--holes", holes, "--donor", donor])] if donor else
             [("scanmend_smooth", ["--holes", holes, "--method", "smooth"]),
@@ -231,7 +233,10 @@ class Bench:
                 if problem:
                     r["status"] = "failed: " + problem
                 elif method == "scanmend_detected":
-                    new = (new[0], new[1], metrics.true_hole_of(truth, new[0]))
+                    hid = metrics.true_hole_of(truth, new[0])
+                    keep = (hid >= 0) | ~metrics.in_source_hole(truth, new[0])
+                    r["source_hole_points"] = int((~keep).sum())
+                    new = (new[0][keep], None if new[1] is None else new[1][keep], hid[keep])
             add(method, r, new)
         if donor:
             self.results["fill"] += rows
@@ -513,7 +518,10 @@ def fmt(v):
 
 
 def slim(r):
-    return {k: r.get(k) for k in ("status", "wall_s", "peak_mb", "stats", "cmd")}
+    out = {k: r.get(k) for k in ("status", "wall_s", "peak_mb", "stats", "cmd")}
+    if "source_hole_points" in r:
+        out["source_hole_points"] = r["source_hole_points"]
+    return out
 
 
 def read_new(path):
