@@ -57,7 +57,9 @@ std::optional<RangeImage> recover_range_image(std::span<const Vec3f> pts, const 
     if (best_v > 0) along_v.push_back(best_v);
   }
   const std::size_t samples = (n + stride - 1) / stride;
-  if (along_u.size() < samples / 4 || along_v.size() < samples / 4) return std::nullopt;
+  if (along_u.empty() || along_v.empty() || along_u.size() < samples / 4 ||
+      along_v.size() < samples / 4)
+    return std::nullopt;
   const double pitch[2] = {median_of(along_u), median_of(along_v)};
   if (!(pitch[0] > 0) || !(pitch[1] > 0)) return std::nullopt;
   const Phase phase[2] = {lattice_phase(uv, 0, pitch[0]), lattice_phase(uv, 1, pitch[1])};

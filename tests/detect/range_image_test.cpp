@@ -97,6 +97,14 @@ TEST(RangeImage, CloudsThatAreNoFrameHaveNone) {
   for (Vec3f& p : moved.positions)
     p += Vec3f(0.3f, -0.2f, 0.5f);
   EXPECT_FALSE(recover(moved).has_value());
+  // Too few points to say, even with no lower bound on their number: two along one axis give
+  // no pitch along the other.
+  PointCloud two;
+  two.positions = {Vec3f(0, 0, 1), Vec3f(0.01f, 0, 1)};
+  const KdTree tree(two.positions);
+  RangeImageOptions any;
+  any.min_points = 0;
+  EXPECT_FALSE(recover_range_image(two.positions, build_knn_graph(tree, 16), any).has_value());
 }
 
 TEST(RangeImage, EnclosedGapsAreFoundAndShadowsMeasuredAsDepthJumps) {
