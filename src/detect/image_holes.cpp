@@ -19,8 +19,8 @@ std::vector<Index> drop_occluded_holes(const RangeImage& image, std::span<const 
                                        std::size_t& dropped) {
   const auto occluded = [&](const Hole& h) {
     if (!(h.center.z() > 0)) return false;
-    const long c = std::lround((h.center.x() / h.center.z() - image.u0) / image.pitch_u);
-    const long r = std::lround((h.center.y() / h.center.z() - image.v0) / image.pitch_v);
+    const Eigen::Vector2f px = image.pixel_of(h.center);
+    const long c = std::lround(px.x()), r = std::lround(px.y());
     if (c < 0 || r < 0 || c >= image.width || r >= image.height) return false;
     const Index p = image.at(int(c), int(r));
     return p != kNoPixelPoint && pts[p].norm() < h.center.norm() - jump_length;

@@ -101,8 +101,7 @@ std::optional<RangeImage> recover_range_image(std::span<const Vec3f> pts, const 
   image.v0 = float(phase[1].offset + double(r_lo) * pitch[1]);
   image.pixels.assign(std::size_t(w * h), kNoPixelPoint);
   for (std::size_t i = 0; i < n; ++i) {
-    Index& px = image.pixels[std::size_t(row[i] - r_lo) * std::size_t(image.width) +
-                             std::size_t(col[i] - c_lo)];
+    Index& px = image.pixels[image.index(int(col[i] - c_lo), int(row[i] - r_lo))];
     if (px == kNoPixelPoint)
       px = Index(i);  // the first point in input order keeps a shared node
     else
@@ -114,7 +113,7 @@ std::optional<RangeImage> recover_range_image(std::span<const Vec3f> pts, const 
 
 std::vector<Index> frame_outline(const RangeImage& image) {
   const int w = image.width, h = image.height;
-  const auto at = [w](int x, int y) { return std::size_t(y) * std::size_t(w) + std::size_t(x); };
+  const auto at = [&image](int x, int y) { return image.index(x, y); };
   // The empty pixels reachable from the image's edge: the outside of the frame.
   std::vector<char> outside(image.pixels.size(), 0);
   std::vector<std::pair<int, int>> stack;
@@ -152,7 +151,7 @@ std::vector<Index> frame_outline(const RangeImage& image) {
 std::vector<ImageGap> find_image_gaps(const RangeImage& image, std::span<const Vec3f> pts,
                                       float jump_length) {
   const int w = image.width, h = image.height;
-  const auto at = [w](int x, int y) { return std::size_t(y) * std::size_t(w) + std::size_t(x); };
+  const auto at = [&image](int x, int y) { return image.index(x, y); };
   const auto empty = [&](int x, int y) { return image.pixels[at(x, y)] == kNoPixelPoint; };
   // Morphological opening by a 2 × 2 square: the empty pixels inside some empty 2 × 2 block.
   // What it removes is one pixel wide, which the pixels on either side span.

@@ -293,12 +293,11 @@ FillResult fill_holes(const FillPreparation& prep, const FillOptions& options) {
     if (e) std::rethrow_exception(e);
   // A depth frame's new points on its pixel lattice, hole by hole in order (a pixel two holes'
   // fills cover goes to the first).
-  if (options.depth_frame_lattice)
-    if (const auto image = recover_range_image(s.cloud.positions, s.graph)) {
-      std::vector<char> claimed(image->pixels.size(), 0);
-      for (HoleOutput& o : outputs)
-        resample_on_lattice(*image, claimed, o);
-    }
+  if (options.depth_frame_lattice && s.frame) {
+    std::vector<char> claimed(s.frame->pixels.size(), 0);
+    for (HoleOutput& o : outputs)
+      resample_on_lattice(*s.frame, claimed, o);
+  }
   for (HoleOutput& o : outputs) {
     PointCloud part;
     part.positions = std::move(o.positions);

@@ -38,6 +38,8 @@ struct FillPreparation::Impl {
   /// `cloud.normals` are the input's own (measured by the scanner or taken from a mesh), not
   /// estimated from the positions: only then do they add slope information to the fill.
   bool measured_normals = false;
+  /// The input's pixel lattice when it is one depth frame (FillOptions::depth_frame_lattice).
+  std::optional<RangeImage> frame;
   SelectContext ctx;  // points into the members above
 
   struct CachedRanking {

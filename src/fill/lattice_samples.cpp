@@ -25,8 +25,7 @@ void resample_on_lattice(const RangeImage& image, std::vector<char>& claimed, Ho
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3f& p = out.positions[i];
     if (!(p.z() > 0)) continue;
-    at[i] = {(p.x() / p.z() - image.u0) / image.pitch_u,
-             (p.y() / p.z() - image.v0) / image.pitch_v};
+    at[i] = image.pixel_of(p);
     const std::int64_t c = std::lround(at[i].x()), r = std::lround(at[i].y());
     if (c >= 0 && r >= 0 && c < w && r < h) bucket.emplace_back(r * w + c, i);
   }

@@ -39,9 +39,15 @@ struct RangeImage {
   std::vector<Index> pixels;  ///< width × height, row-major
   /// The viewing ray through pixel coordinates (col, row), as (x / z, y / z, 1).
   Vec3f ray(float col, float row) const { return {u0 + col * pitch_u, v0 + row * pitch_v, 1.0f}; }
-  Index at(int col, int row) const {
-    return pixels[std::size_t(row) * std::size_t(width) + std::size_t(col)];
+  /// The pixel coordinates (col, row) a point in front of the camera (z > 0) projects to.
+  Eigen::Vector2f pixel_of(const Vec3f& p) const {
+    return {(p.x() / p.z() - u0) / pitch_u, (p.y() / p.z() - v0) / pitch_v};
   }
+  /// Row-major index of pixel (col, row) in `pixels` (and in any per-pixel array).
+  std::size_t index(int col, int row) const {
+    return std::size_t(row) * std::size_t(width) + std::size_t(col);
+  }
+  Index at(int col, int row) const { return pixels[index(col, row)]; }
 };
 
 /// The lattice of `pts` when they are a depth frame seen from the origin along +z (every z > 0,
