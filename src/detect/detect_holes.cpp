@@ -6,6 +6,7 @@
 #include <memory>
 #include <numbers>
 #include <numeric>
+#include <optional>
 
 #include "fronts.h"
 #include "hole_record.h"
@@ -17,6 +18,7 @@
 #include "scanmend/core/error.h"
 #include "scanmend/detect/boundary_curves.h"
 #include "scanmend/detect/open_fan.h"
+#include "scanmend/detect/range_image.h"
 #include "scanmend/spatial/kd_tree.h"
 #include "scanmend/spatial/knn_graph.h"
 #include "scanmend/spatial/spacing.h"
@@ -54,7 +56,8 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   const auto t_start = Clock::now();
   SCANMEND_CHECK(!cloud.empty(), "detect_holes: empty cloud");
   SCANMEND_CHECK(options.cell_factor > 0 && options.max_grid_cells >= 8 &&
-                     options.max_band_cells >= 4 && options.boundary_k >= 3,
+                     options.max_band_cells >= 4 && options.frame_band_cells >= 4 &&
+                     options.boundary_k >= 3,
                  "detect_holes: bad options");
   HoleDetectionResult result;
   DetectDiagnostics& diag = result.diagnostics;
@@ -88,6 +91,15 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   if (n < 4 || !(spacing.median_kth > 0)) {
     diag.seconds_total = seconds_since(t_start);
     return result;
+  }
+
+  // Step 11's depth frame, recognised first: it narrows the field's band.
+  std::optional<RangeImage> image;
+  if (options.range_image_holes) image = recover_range_image(pts, graph);
+  if (image) {
+    diag.range_image = true;
+    diag.image_size[0] = image->width;
+    diag.image_size[1] = image->height;
   }
 
   // --- Open-fan test on every point (§4): the rims the membranes will be made of -----------
@@ -132,6 +144,9 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   float h = options.cell_size > 0 ? options.cell_size : options.cell_factor * spacing.median_kth;
   if (options.cell_size <= 0) h = std::max(h, (hi - lo).maxCoeff() / float(options.max_grid_cells));
   int band = options.max_band_cells;
+  // A depth frame's enclosed holes are all found on its lattice (step 11), whatever their size:
+  // the field need not reach the middle of its large ones (DetectOptions::frame_band_cells).
+  if (image) band = std::min(band, options.frame_band_cells);
   if (std::isfinite(options.max_hole_radius) && options.max_hole_radius > 0)
     band = std::min(band, int(std::ceil(1.6f * options.max_hole_radius / h)) + 3);
   band = std::max(band, int(std::ceil(options.min_saddle_cells)) + 3);
@@ -233,6 +248,11 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       queue.assign(1, Index(seed));
     }
   }
+  // A depth frame's points are what its camera, at the origin, sees: each faces it. Exact where
+  // the labels, which a frame's open sheet rarely decides, and the spreading from them are not.
+  if (image)
+    for (std::size_t j = 0; j < n; ++j)
+      if (oriented[j].dot(pts[j]) > 0) oriented[j] = -oriented[j];
 
   // --- Membranes: holes and borders ------------------------------------------------------
   std::vector<Membrane> membranes;
@@ -320,6 +340,9 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
       if (fan.gap_direction[p].dot(centre - pts[p]) > 0) ++inward;
     return rim.empty() ? 0.0f : float(inward) / float(rim.size());
   };
+  // A closed surface has no border (DetectOptions::closed_label_fraction).
+  const bool closed =
+      n > 0 && double(diag.oriented_by_labels) >= options.closed_label_fraction * double(n);
   std::vector<char> in_border(n, 0);
   std::vector<Hole> holes;
   std::vector<Neighbor> found;
@@ -369,7 +392,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     // rim's centre, as an open scan's outer border does; a hole's rim faces its centre however
     // far its membrane runs (a large hole, or one next to a sharp edge whose tangent wedge
     // reaches into the air). A closed surface has no border at all.
-    if (far && inward_fraction(boundary, fit.center) < options.min_inward_fraction) {
+    if (far && !closed && inward_fraction(boundary, fit.center) < options.min_inward_fraction) {
       ++diag.border_membranes;
       for (const Index p : boundary)
         in_border[p] = 1;
@@ -434,9 +457,10 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
                                 r_curve, options, holes, in_border, diag);
   // Depth frames: the gaps of the pixel lattice, down to two pixels wide; the holes above that
   // lie behind a nearer surface dropped; the outline and the occlusions' rims as the border.
-  const bool frame = options.range_image_holes &&
-                     detail::add_image_holes(pts, graph, fan, oriented, spacing.median_nn, options,
-                                             holes, in_border, diag);
+  const bool frame = image.has_value();
+  if (frame)
+    detail::add_image_holes(*image, pts, fan, oriented, spacing.median_nn, options, holes,
+                            in_border, diag);
   // The border's membranes need not reach every point of it: complete it with the whole §5.4
   // curves (EMST cut at r_curve) of the boundary points it touches, less the holes' points (a
   // depth frame's outline is complete).

@@ -41,20 +41,15 @@ std::vector<Index> drop_occluded_holes(const RangeImage& image, std::span<const 
 
 }  // namespace
 
-bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const OpenFanResult& fan,
+void add_image_holes(const RangeImage& image, std::span<const Vec3f> pts, const OpenFanResult& fan,
                      std::span<const Vec3f> oriented, float median_nn, const DetectOptions& options,
                      std::vector<Hole>& holes, std::vector<char>& in_border,
                      DetectDiagnostics& diag) {
-  const std::optional<RangeImage> image = recover_range_image(pts, graph);
-  if (!image) return false;
-  diag.range_image = true;
-  diag.image_size[0] = image->width;
-  diag.image_size[1] = image->height;
   const float jump_length = options.depth_jump_spacings * median_nn;
   std::vector<Index> shadow_rims =
-      drop_occluded_holes(*image, pts, jump_length, holes, diag.image_occlusions);
+      drop_occluded_holes(image, pts, jump_length, holes, diag.image_occlusions);
   const std::size_t found_before = holes.size();
-  for (const ImageGap& gap : find_image_gaps(*image, pts, jump_length)) {
+  for (const ImageGap& gap : find_image_gaps(image, pts, jump_length)) {
     if (gap.rim.size() < std::max<std::size_t>(options.min_hole_points, 3)) {
       ++diag.rejected_small;
       continue;
@@ -92,7 +87,7 @@ bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const Op
     // The lattice gives the centre and the loop exactly: the centroid of the gap's pixels on
     // the rim's plane (the inner rim's centroid, which finish_hole takes, is a polygon's
     // through 36 sectors, coarse on rims of 10–20 points), and the rim in its order around it.
-    const Vec3f ray = image->ray(gap.center_col, gap.center_row);
+    const Vec3f ray = image.ray(gap.center_col, gap.center_row);
     const float along = ray.dot(fit.normal);
     if (std::abs(along) > 1e-6f * ray.norm()) {
       hole.center = ray * (fit.center.dot(fit.normal) / along);
@@ -109,14 +104,13 @@ bool add_image_holes(std::span<const Vec3f> pts, const KnnGraph& graph, const Op
   // Kinect frame 37 % of their border lay within 2 s of the outline, and border recall was
   // 0.606 against the lattice's 0.998.
   std::fill(in_border.begin(), in_border.end(), 0);
-  for (const Index p : frame_outline(*image))
+  for (const Index p : frame_outline(image))
     in_border[p] = 1;
   for (const Index p : shadow_rims)
     in_border[p] = 1;
   for (const Hole& h : holes)
     for (const Index p : h.boundary)
       in_border[p] = 0;
-  return true;
 }
 
 }  // namespace scanmend::detail

@@ -367,6 +367,26 @@ TEST(DetectHolesRealData, ClosedModelsHaveNoHoles) {
   }
 }
 
+// The chameleon point set (the paper's Fig. 17 model) is closed, but its dorsal crest, tail,
+// feet and stick are thin parts sampled a few points across, whose open-fan gaps and far
+// membranes look like an open scan's edge: 315 "border" points before the closed-surface rule.
+// Its fronts' inside/outside labels decide 52 % of the points, so it has no border at all, and
+// without the rule (a share above 1) the border is back.
+TEST(DetectHolesRealData, ClosedPointSetWithThinPartsHasNoBorder) {
+  SCANMEND_REQUIRE_DATA(path, "chameleon_rgb.ply");
+  const PointCloud cloud = read_ply(path).cloud;
+  const auto r = detect_holes(cloud);
+  EXPECT_GE(double(r.diagnostics.oriented_by_labels),
+            DetectOptions{}.closed_label_fraction * double(cloud.size()));
+  EXPECT_TRUE(r.border.empty()) << r.border.size() << " border points";
+  EXPECT_TRUE(r.holes.empty()) << r.holes.size() << " holes";
+  DetectOptions open;
+  open.closed_label_fraction = 1.5f;
+  const auto without = detect_holes(cloud, open);
+  EXPECT_GT(without.border.size(), 100u);
+  EXPECT_GT(without.diagnostics.border_membranes, 0u);
+}
+
 // bunny_closed's flat bottom is a cap tessellated with few, large triangles. Its few inner
 // vertices score more than twice the cloud's mean neighbour distance and are dropped as
 // outliers, which leaves, as a point set, a ring of boundary points around an empty region; its

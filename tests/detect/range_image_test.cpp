@@ -233,6 +233,35 @@ TEST(DetectHoles, DepthFrameGapsAreHolesAndItsShadowIsNot) {
   EXPECT_EQ(field_square, 0);
 }
 
+// A frame's camera sits at the origin and sees every point, so each normal faces it; and its
+// holes are all found on the lattice, so the field's band is narrowed (frame_band_cells) with
+// the same holes found as at the full band.
+TEST(DetectHoles, DepthFrameNormalsFaceTheCameraAndItsBandIsNarrow) {
+  const PointCloud c = synthetic_frame();
+  const HoleDetectionResult r = detect_holes(c);
+  ASSERT_TRUE(r.diagnostics.range_image);
+  EXPECT_EQ(r.diagnostics.band_cells, DetectOptions{}.frame_band_cells);
+  std::size_t facing = 0, oriented = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (r.oriented_normals[i].isZero()) continue;
+    ++oriented;
+    facing += r.oriented_normals[i].dot(c.positions[i]) < 0;
+  }
+  EXPECT_GT(oriented, c.size() * 9 / 10);
+  EXPECT_EQ(facing, oriented);
+  for (const Hole& h : r.holes)
+    EXPECT_LT(h.normal.dot(h.center), 0) << h.center.transpose();
+  DetectOptions full;
+  full.frame_band_cells = full.max_band_cells;
+  const HoleDetectionResult wide = detect_holes(c, full);
+  EXPECT_GT(wide.diagnostics.band_cells, r.diagnostics.band_cells);
+  ASSERT_EQ(wide.holes.size(), r.holes.size());
+  for (std::size_t k = 0; k < r.holes.size(); ++k) {
+    EXPECT_LT((wide.holes[k].center - r.holes[k].center).norm(), 1e-6f);
+    EXPECT_EQ(wide.holes[k].boundary, r.holes[k].boundary);
+  }
+}
+
 struct TrueHole {
   Vec3f center;
   float radius;

@@ -54,6 +54,11 @@ struct DetectOptions {
   float max_hole_radius = std::numeric_limits<float>::infinity();
   /// Band half-width cap in cells: the distance field is stored only this far from the surface.
   int max_band_cells = 24;
+  /// The band's cap on a depth frame (recover_range_image; with range_image_holes): the frame's
+  /// enclosed holes are all found on its pixel lattice whatever their size, so the field need
+  /// not reach the middle of large ones. Measured on the Kinect frame and its punched case:
+  /// the same holes at 8 cells as at 24, detection 5.5 → 1.8 s (docs/detect.md, session 9).
+  int frame_band_cells = 8;
   /// Half-angle (degrees) of the wedge around a boundary point's tangent plane whose cells form
   /// the membrane: the continuation of the sheet across the gap, allowing for the rim's tilt on
   /// curved surfaces.
@@ -119,6 +124,13 @@ struct DetectOptions {
   /// open-fan gap facing the curve's centre (an outer border's gaps face away from it); a far
   /// membrane is a border when fewer than this fraction of its rim points do.
   float min_inward_fraction = 0.65f;
+  /// A scan on which the inside/outside labels of the fronts decide at least this share of the
+  /// points' orientations encloses a volume: a closed surface, which has no border. Its far
+  /// membranes go through the hole tests instead (the ones facing away from their centre are
+  /// the sparse sampling of thin parts: a stick, a tail). Measured shares: the complete closed
+  /// models 0.93–1.0, the chameleon point set 0.52; open scans and fragments 0–0.026 (a
+  /// leaky closed model can score low too: the dragon 0.03, bunny_scan 0.09). 1 or more: off.
+  float closed_label_fraction = 0.25f;
   /// A rim curve is a hole only when its points' tangent planes agree with the curve's plane:
   /// mean |point normal · curve normal| at least this (a ring of false boundary points around a
   /// limb has them across, ≈ 0). A hole across a fold of angle β has about cos(β / 2), so 0.5
