@@ -88,6 +88,32 @@ TEST(FillLattice, NewPointsOfADepthFrameAreOnePerEmptyPixelOfTheHole) {
   EXPECT_LT(on_nodes, own.added.size() / 10);
 }
 
+// A frame's camera sees each of its points, so the fill's normals face it: the input's (written
+// out for an input without normals) and the new points'. The scene is a bowl seen from above
+// (its middle 2.4 away, its rim nearer): the MST's outward rule (orient_normals_mst) turns a
+// concave sheet's normals away from its centroid, which lies on the camera's side.
+TEST(FillLattice, NormalsOfADepthFrameFaceItsCamera) {
+  const auto bowl = [](int c, int r) {
+    const Vec3f d = test::depth_frame_ray(kWidth, kHeight, kPitch, float(c), float(r));
+    return 2.4f - 3.0f * (d.x() * d.x() + d.y() * d.y());
+  };
+  const PointCloud frame = test::sample_depth_frame(kWidth, kHeight, kPitch, bowl,
+                                                    [](int c, int r) { return !in_dropout(c, r); });
+  const HoleDetectionResult holes = detect_holes(frame);
+  ASSERT_EQ(holes.holes.size(), 1u);
+  FillOptions options;
+  options.method = FillMethod::Smooth;
+  const FillResult fill = fill_holes(frame, holes, options);
+  ASSERT_EQ(fill.input_normals.size(), frame.size());
+  ASSERT_GT(fill.added.size(), 0u);
+  std::size_t away = 0;
+  for (std::size_t i = 0; i < frame.size(); ++i)
+    away += fill.input_normals[i].dot(frame.positions[i]) >= 0;
+  for (std::size_t i = 0; i < fill.added.size(); ++i)
+    away += fill.added.normals[i].dot(fill.added.positions[i]) >= 0;
+  EXPECT_EQ(away, 0u);
+}
+
 TEST(FillLattice, CloudsThatAreNoFrameKeepTheFillsOwnSamples) {
   // The same wall seen from elsewhere (moved off its camera's origin): no lattice.
   PointCloud moved = wall_with_dropout();
