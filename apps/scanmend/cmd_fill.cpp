@@ -188,6 +188,8 @@ Handler add_fill_command(CLI::App& app, Session& session) {
   sub->add_flag(
       "!--off-lattice", o.depth_frame_lattice,
       "Keep a depth frame's new points where the fill puts them, not on its pixel lattice");
+  sub->add_flag("!--smooth-surface", o.match_noise,
+                "Keep the new points smooth: do not continue the scan's noise into them");
   sub->add_option("--top", o.candidates.top, "Candidates kept per channel in the report")
       ->check(CLI::PositiveNumber);
   return [args, &session] { return run_fill(*args, session); };

@@ -298,6 +298,10 @@ FillResult fill_holes(const FillPreparation& prep, const FillOptions& options) {
     for (HoleOutput& o : outputs)
       resample_on_lattice(*s.frame, claimed, o);
   }
+  // The scan's noise, last: on a frame, along the rays of the pixels just chosen.
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(todo.size()); ++i)
+    match_scan_noise(s, *todo[i], options, outputs[i]);
   for (HoleOutput& o : outputs) {
     PointCloud part;
     part.positions = std::move(o.positions);

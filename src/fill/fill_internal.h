@@ -177,6 +177,19 @@ struct HoleOutput {
 /// `claimed` (#pixels; by earlier holes) are skipped, and the ones used are set.
 void resample_on_lattice(const RangeImage& image, std::vector<char>& claimed, HoleOutput& out);
 
+/// RMS over `queries` of the height of the quadric fitted, in the PCA frame of each query's 16
+/// nearest `points` (the query among them when it is one), at the query: the scan's roughness
+/// there, noise and whatever the quadric does not follow (docs/fill.md, session 9).
+double quadric_roughness(std::span<const Vec3f> points, const KdTree& tree,
+                         std::span<const Vec3f> queries);
+
+/// Continues the scan's noise into a hole's new points (FillOptions::match_noise): when the
+/// rim band's roughness is at least min_noise_spacings × the rim spacing, the new points are
+/// moved along their normals (along the pixel's ray on a depth frame's lattice) by Gaussian
+/// draws of the roughness they lack; sets the report's noise_sigma.
+void match_scan_noise(const FillPreparation::Impl& s, const Hole& hole, const FillOptions& options,
+                      HoleOutput& out);
+
 /// Fills what the hole's first fill (`out`) left open, for up to FillOptions::cover_rounds − 1
 /// more rounds (docs/fill.md, "Covering the remainder"): the rim points and new points whose
 /// neighbours (input and new) leave an angular gap are grouped into loops, and each loop is

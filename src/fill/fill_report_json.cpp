@@ -92,6 +92,8 @@ nlohmann::json fill_report_to_json(const FillResult& result, const PointCloud& c
          {"remainder_points", h.remainder_points},
          {"remainder_seconds", h.remainder_seconds},
          {"on_lattice", h.on_lattice},
+         {"rim_roughness", h.rim_roughness},
+         {"noise_sigma", h.noise_sigma},
          {"seconds", h.seconds}});
   return {{"points_added", result.added.size()}, {"seconds", result.seconds}, {"holes", holes}};
 }

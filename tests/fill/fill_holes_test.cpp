@@ -47,6 +47,8 @@ std::pair<float, float> smooth_fill_errors(const Punched& p,
                                            const std::function<float(float, float)>& truth) {
   FillOptions base, changed;
   base.method = changed.method = FillMethod::Smooth;
+  // The surfaces are compared, not the scan's noise continued on them (fill_noise_test.cpp).
+  base.match_noise = changed.match_noise = false;
   change(changed);
   const FillResult rb = fill_holes(p.cloud, p.holes, base);
   const FillResult rc = fill_holes(p.cloud, p.holes, changed);

@@ -116,6 +116,16 @@ struct FillOptions {
   /// pixel's ray (docs/fill.md, "Session 8: depth frames"): the output stays a frame, at the
   /// sensor's own density, with nothing stacked on the input.
   bool depth_frame_lattice = true;
+  /// The scan's noise continues into the new points (docs/fill.md, "Session 9: the scan's
+  /// noise"): where the rim band's roughness (the RMS residual of each band point against a
+  /// quadric over its 16 neighbours) is at least min_noise_spacings × the rim's spacing, each
+  /// new point is moved along its normal by a Gaussian draw of the roughness the fill lacks
+  /// (deterministic per hole and point); below it the fill stays smooth. Measured per hole: the
+  /// clean meshes 0.01–0.09, but 0.07–0.16 at the rocker arm's creases and 0.12–0.24 on the
+  /// armadillo's fine relief; the benchmark's noisy scans and the Kinect frame 0.24–0.42.
+  /// false: always smooth.
+  bool match_noise = true;
+  float min_noise_spacings = 0.15f;
   /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
   std::size_t max_spline_points = 400;
   ProgressCallback progress;  ///< stage "fill", one step per hole
