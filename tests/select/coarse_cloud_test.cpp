@@ -40,7 +40,9 @@ TEST(CoarseCloud, RepresentativesAreInputPointsAndSidesStayApart) {
     EXPECT_EQ(c.cloud.normals[j], cloud.normals[i]);
     EXPECT_EQ(c.k1[j], k1[i]);
     EXPECT_EQ(c.rep_of[i], Index(j));
-    if (j > 0) EXPECT_LT(c.source[j - 1], i);
+    if (j > 0) {
+      EXPECT_LT(c.source[j - 1], i);
+    }
   }
   std::size_t excluded_reps = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
