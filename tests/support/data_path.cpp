@@ -2,10 +2,40 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <mutex>
+#include <vector>
 
 #include <unistd.h>
 
 namespace scanmend::test {
+namespace {
+
+// The folders temp_dir made, removed when the test process exits normally: a suite run must
+// not leave its scratch files in /tmp (a crashed test keeps its folder, for inspection).
+class TempDirRegistry {
+ public:
+  void add(const std::filesystem::path& dir) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    dirs_.push_back(dir);
+  }
+  ~TempDirRegistry() {
+    for (const auto& dir : dirs_) {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::filesystem::path> dirs_;
+};
+
+TempDirRegistry& temp_dirs() {
+  static TempDirRegistry registry;
+  return registry;
+}
+
+}  // namespace
 
 std::filesystem::path data_dir() {
   if (const char* env = std::getenv("SCANMEND_DATA"); env && *env) return env;
@@ -30,6 +60,7 @@ std::filesystem::path temp_dir(const std::string& tag) {
       ("scanmend-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  temp_dirs().add(dir);
   return dir;
 }
 

@@ -15,7 +15,7 @@ std::filesystem::path data_dir();
 std::optional<std::filesystem::path> data_file(const std::string& name);
 /// The folder of small test assets shipped in tests/assets.
 std::filesystem::path assets_dir();
-/// A fresh empty temporary folder for one test (removed at process exit is not guaranteed).
+/// A fresh empty temporary folder for one test, removed when the test process exits normally.
 std::filesystem::path temp_dir(const std::string& tag);
 
 }  // namespace scanmend::test
