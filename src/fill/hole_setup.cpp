@@ -182,8 +182,10 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   h.band_tree = std::make_unique<KdTree>(h.band_pos);
 
   std::vector<Eigen::Vector2f> rim_xy;
+  // Every rim point bounds the outline, also those seen edge-on from the plane or turned past it
+  // (a hole over an edge or a crease): left out, their sectors were interpolated from the
+  // facing rim and the surface ran on past the edge into the air (docs/fill.md, session 10).
   for (Index i : hole.boundary) {
-    if (cloud.normals[i].dot(h.up) <= 0.2f) continue;
     const Vec3f l = h.frame.to_local(cloud.positions[i]);
     rim_xy.emplace_back(l.x(), l.y());
   }

@@ -12,3 +12,5 @@ scanmend_add_test(fill_lattice_test SOURCES fill/fill_lattice_test.cpp
   DEPENDS scanmend_fill scanmend_detect OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_noise_test SOURCES fill/fill_noise_test.cpp
   DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
+scanmend_add_test(fill_edge_test SOURCES fill/fill_edge_test.cpp
+  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
