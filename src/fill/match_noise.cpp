@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 
 #include "fill_internal.h"
+#include "scanmend/core/hash_random.h"
 #include "scanmend/select/local_frame.h"
 
 namespace scanmend::fill_detail {
@@ -19,19 +20,11 @@ constexpr int kRoughnessNeighbors = 16;
 // The band: input points within this many spacings of the hole's rim.
 constexpr float kBandSpacings = 3.0f;
 
-// splitmix64: a counter-based generator, so each new point's draw depends on its hole and index
-// only, whatever the thread count.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-// A standard normal draw (Box–Muller) for point `i` of hole `hole`.
+// A standard normal draw (Box–Muller) for point `i` of hole `hole`: it depends on them only,
+// whatever the thread count.
 float gaussian(int hole, std::size_t i) {
-  const std::uint64_t a = mix((std::uint64_t(std::uint32_t(hole)) << 32) ^ std::uint64_t(i));
-  const std::uint64_t b = mix(a);
+  const std::uint64_t a = splitmix64((std::uint64_t(std::uint32_t(hole)) << 32) ^ std::uint64_t(i));
+  const std::uint64_t b = splitmix64(a);
   const double u1 = (double(a >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
   const double u2 = double(b >> 11) * 0x1.0p-53;
   return float(std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));

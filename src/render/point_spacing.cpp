@@ -5,22 +5,12 @@
 #include <vector>
 
 #include "cloud_sample.h"
+#include "scanmend/core/hash_random.h"
 #include "scanmend/render/render_points.h"
 #include "scanmend/spatial/kd_tree.h"
 
 namespace scanmend {
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
-double unit_hash(std::uint64_t i) {
-  return double(splitmix64(i) >> 11) * 0x1.0p-53;
-}
 
 constexpr std::size_t kMaxSubsample = 100'000;
 constexpr std::size_t kMaxQueries = 4096;
