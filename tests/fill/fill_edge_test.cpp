@@ -14,7 +14,7 @@ namespace {
 
 constexpr float kEdgeX = 40.f, kWallDepth = 14.f;
 // The wall leans back under the top (an overhang, as at the rocker arm's creases): its normal
-// faces slightly away from the top's.
+// turns away from the top's (n·z = −0.62), so its rim points face away from the hole's plane.
 const Vec3f kWallDown = Vec3f(-0.8f, 0.f, -1.f).normalized();
 const Vec3f kWallNormal = Vec3f(1.f, 0.f, -0.8f).normalized();
 
