@@ -84,18 +84,25 @@ std::vector<std::vector<std::size_t>> link_groups(const Pool& p, std::span<const
 }
 
 /// A smooth patch over one remaining hole (boundary = pool points `loop`), in the plane normal
-/// to the loop's mean normal: the thin-plate spline of the input points within `reach` of the
-/// loop that face that plane, sampled on a hexagonal lattice inside the outline of the loop and of
-/// `limits` (the open points of other groups beside it, which close the outline where the remaining
-/// hole meets another face). Samples on existing points, over or under existing surface, or outside
-/// the first hole's ball (`ball_center`, `ball_radius`) are dropped. Returns the points added.
+/// to the mean normal of the loop's input points: the thin-plate spline of the input points within
+/// `reach` of the loop that face that plane, sampled on a hexagonal lattice inside the outline of
+/// the loop and of `limits` (the open points of other groups beside it, which close the outline
+/// where the remaining hole meets another face). Samples on existing points, over or under existing
+/// surface, or outside the first hole's ball (`ball_center`, `ball_radius`) are dropped. Returns
+/// the points added.
 std::size_t fill_loop(const Pool& p, std::span<const std::size_t> loop,
                       std::span<const std::size_t> limits, float a, float reach,
                       const Vec3f& ball_center, float ball_radius, float max_gap,
                       const FillOptions& options, bool colored, HoleOutput& out) {
-  Vec3f center = Vec3f::Zero(), up = Vec3f::Zero();
-  for (std::size_t i : loop)
-    center += p.pos[i], up += p.nrm[i];
+  // The plane faces the scan's own open rim in the loop: the earlier patch's edge points carry
+  // the normals of a fill that stopped there, wrong where it stopped at a crease (noisy rocker
+  // arm: remainder points 2.3 → 1.2 spacings off; docs/fill.md, session 10).
+  Vec3f center = Vec3f::Zero(), up = Vec3f::Zero(), all_up = Vec3f::Zero();
+  for (std::size_t i : loop) {
+    center += p.pos[i], all_up += p.nrm[i];
+    if (i < p.inputs) up += p.nrm[i];
+  }
+  if (up.norm() < 1e-6f * float(loop.size())) up = all_up;
   center /= float(loop.size());
   if (up.norm() < 1e-6f * float(loop.size())) return 0;  // normals cancel: no plane faces it
   up.normalize();

@@ -3,11 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
+#include <numbers>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "scanmend/core/hash_random.h"
 #include "scanmend/fill/fill_holes.h"
+#include "scanmend/io/ply.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/spacing.h"
+#include "support/data_path.h"
 
 namespace scanmend {
 namespace {
@@ -88,6 +96,119 @@ TEST(FillEdge, AHoleOverAnEdgeStaysOnTheSurface) {
   // and 12.7 % (41 of 324).
   EXPECT_LT(mean, 0.2);
   EXPECT_LT(double(off), 0.1 * double(r.added.size()));
+}
+
+/// Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3f closest_on_triangle(const Vec3f& p, const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+  const Vec3f ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3f bp = p - b;
+  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec3f cp = p - c;
+  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const float denom = 1.f / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+/// Distance from p to a mesh: the nearest of the triangles around its 8 nearest vertices.
+float mesh_distance(const PointCloud& mesh, const KdTree& tree,
+                    const std::vector<std::vector<std::size_t>>& faces_of, const Vec3f& p) {
+  std::vector<Neighbor> nb;
+  tree.knn(p, 8, nb);
+  float best = std::numeric_limits<float>::infinity();
+  for (const Neighbor& v : nb)
+    for (const std::size_t f : faces_of[v.index]) {
+      const auto& t = mesh.triangles[f];
+      const Vec3f q =
+          closest_on_triangle(p, mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]);
+      best = std::min(best, (p - q).norm());
+    }
+  return best;
+}
+
+// The rocker arm's two crease holes of the benchmark (its punched case, holes 1 and 3), with
+// Gaussian noise of 0.3 spacings: what the first height field leaves on the crease's far face
+// is covered by remainder patches, whose planes must face the scan's rim there, not the first
+// patch's edge (docs/fill.md, session 10). Scored against the clean mesh.
+TEST(FillEdgeRealData, NoisyCreaseHolesAreCoveredNearTheSurface) {
+  SCANMEND_REQUIRE_DATA(path, "rocker_arm.ply");
+  const PointCloud clean = read_ply(path).cloud;
+  ASSERT_FALSE(clean.triangles.empty());
+  const KdTree clean_tree(clean.positions);
+  std::vector<std::vector<std::size_t>> faces_of(clean.size());
+  for (std::size_t f = 0; f < clean.triangles.size(); ++f)
+    for (const Index v : clean.triangles[f])
+      faces_of[v].push_back(f);
+  const float s = estimate_spacing(clean_tree).mean_nn;
+  const std::vector<std::pair<Vec3f, float>> balls = {
+      {Vec3f(-0.151096f, -0.0412949f, 0.198445f), 0.0784317f},
+      {Vec3f(0.149694f, 0.117002f, -0.075325f), 0.0763312f}};
+  PointCloud noisy;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    const Vec3f& p = clean.positions[i];
+    bool removed = false;
+    for (const auto& [c, r] : balls)
+      removed = removed || (p - c).norm() < r;
+    if (removed) continue;
+    Vec3f q = p;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double u1 = 1.0 - unit_hash(3 * i + std::size_t(axis));
+      const double u2 = unit_hash(splitmix64(3 * i + std::size_t(axis)));
+      q[axis] +=
+          0.3f * s * float(std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));
+    }
+    noisy.positions.push_back(q);
+  }
+  HoleDetectionResult holes;
+  for (std::size_t k = 0; k < balls.size(); ++k) {
+    Hole hole;
+    hole.id = int(k);
+    hole.center = balls[k].first;
+    hole.radius = balls[k].second;
+    for (Index i = 0; i < noisy.size(); ++i)
+      if ((noisy.positions[i] - hole.center).norm() < hole.radius + 1.2f * s)
+        hole.boundary.push_back(i);
+    holes.holes.push_back(hole);
+  }
+  FillOptions options;
+  options.method = FillMethod::Smooth;
+  options.match_noise = false;
+  const FillResult r = fill_holes(noisy, holes, options);
+  ASSERT_EQ(r.holes.size(), 2u);
+  std::vector<double> mean;
+  for (const HoleFillReport& h : r.holes) {
+    // The hole's new points, in order: its first fill, then the remainder's.
+    std::vector<std::size_t> own;
+    for (std::size_t i = 0; i < r.added.size(); ++i)
+      if (r.added_hole_id[i] == h.hole_id) own.push_back(i);
+    ASSERT_EQ(own.size(), h.points_added);
+    const std::size_t first = h.points_added - h.remainder_points;
+    double all = 0, remainder = 0;
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      const double d = mesh_distance(clean, clean_tree, faces_of, r.added.positions[own[k]]) / s;
+      all += d;
+      if (k >= first) remainder += d;
+    }
+    std::cout << "hole " << h.hole_id << ": " << h.points_added << " points, mean distance to the "
+              << "clean mesh " << all / double(h.points_added) << " spacings; remainder "
+              << h.remainder_points << " points, "
+              << remainder / double(std::max<std::size_t>(h.remainder_points, 1)) << '\n';
+    mean.push_back(all / double(h.points_added));
+  }
+  // Measured 1.66 (remainder 2.47) and 0.955; with the planes of the loops' mean normal over
+  // all their points, 1.93 (remainder 3.10) and 0.954.
+  EXPECT_LT(mean[0], 1.8);
+  EXPECT_LT(mean[1], 1.1);
 }
 
 }  // namespace

@@ -13,4 +13,4 @@ scanmend_add_test(fill_lattice_test SOURCES fill/fill_lattice_test.cpp
 scanmend_add_test(fill_noise_test SOURCES fill/fill_noise_test.cpp
   DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_edge_test SOURCES fill/fill_edge_test.cpp
-  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
+  DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)
