@@ -51,6 +51,26 @@ float surface_distance(const Vec3f& p) {
   return std::min(top, wall);
 }
 
+/// The hole a ball of `radius` at `center` leaves in `cloud`, described as the detector would:
+/// its rim is the remaining points within `reach` of the ball.
+Hole ball_hole(const PointCloud& cloud, int id, const Vec3f& center, float radius, float reach) {
+  Hole hole;
+  hole.id = id;
+  hole.center = center;
+  hole.radius = radius;
+  for (Index i = 0; i < cloud.size(); ++i)
+    if ((cloud.positions[i] - center).norm() < radius + reach) hole.boundary.push_back(i);
+  return hole;
+}
+
+/// The smooth fill, its surface scored without the scan's noise continued on it.
+FillOptions smooth_fill() {
+  FillOptions options;
+  options.method = FillMethod::Smooth;
+  options.match_noise = false;
+  return options;
+}
+
 // A ball 6 spacings from the edge, of radius 8, takes a disc off the top and a smaller one off
 // the wall. The wall's rim points face across the hole's plane; when the outline ignored them,
 // its sectors over the wall were interpolated from the top's rim, and the smooth surface ran on
@@ -69,18 +89,8 @@ TEST(FillEdge, AHoleOverAnEdgeStaysOnTheSurface) {
   }
   const PointCloud cloud = select_points(full, keep);
   HoleDetectionResult holes;
-  Hole hole;
-  hole.id = 0;
-  hole.center = center;
-  hole.radius = radius;
-  for (Index i = 0; i < cloud.size(); ++i)
-    if ((cloud.positions[i] - center).norm() < radius + 1.2f) hole.boundary.push_back(i);
-  holes.holes.push_back(hole);
-
-  FillOptions options;
-  options.method = FillMethod::Smooth;
-  options.match_noise = false;
-  const FillResult r = fill_holes(cloud, holes, options);
+  holes.holes.push_back(ball_hole(cloud, 0, center, radius, 1.2f));
+  const FillResult r = fill_holes(cloud, holes, smooth_fill());
   ASSERT_GT(r.added.size(), 50u);
   std::size_t off = 0;
   double sum = 0;
@@ -170,20 +180,9 @@ TEST(FillEdgeRealData, NoisyCreaseHolesAreCoveredNearTheSurface) {
     noisy.positions.push_back(q);
   }
   HoleDetectionResult holes;
-  for (std::size_t k = 0; k < balls.size(); ++k) {
-    Hole hole;
-    hole.id = int(k);
-    hole.center = balls[k].first;
-    hole.radius = balls[k].second;
-    for (Index i = 0; i < noisy.size(); ++i)
-      if ((noisy.positions[i] - hole.center).norm() < hole.radius + 1.2f * s)
-        hole.boundary.push_back(i);
-    holes.holes.push_back(hole);
-  }
-  FillOptions options;
-  options.method = FillMethod::Smooth;
-  options.match_noise = false;
-  const FillResult r = fill_holes(noisy, holes, options);
+  for (std::size_t k = 0; k < balls.size(); ++k)
+    holes.holes.push_back(ball_hole(noisy, int(k), balls[k].first, balls[k].second, 1.2f * s));
+  const FillResult r = fill_holes(noisy, holes, smooth_fill());
   ASSERT_EQ(r.holes.size(), 2u);
   std::vector<double> mean;
   for (const HoleFillReport& h : r.holes) {
