@@ -250,9 +250,7 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
   }
   // A depth frame's points are what its camera, at the origin, sees: each faces it. Exact where
   // the labels, which a frame's open sheet rarely decides, and the spreading from them are not.
-  if (image)
-    for (std::size_t j = 0; j < n; ++j)
-      if (oriented[j].dot(pts[j]) > 0) oriented[j] = -oriented[j];
+  if (image) face_the_camera(pts, oriented);
 
   // --- Membranes: holes and borders ------------------------------------------------------
   std::vector<Membrane> membranes;

@@ -224,4 +224,9 @@ std::vector<ImageGap> find_image_gaps(const RangeImage& image, std::span<const V
   return gaps;
 }
 
+void face_the_camera(std::span<const Vec3f> pts, std::span<Vec3f> normals) {
+  for (std::size_t i = 0; i < normals.size(); ++i)
+    if (normals[i].dot(pts[i]) > 0) normals[i] = -normals[i];
+}
+
 }  // namespace scanmend

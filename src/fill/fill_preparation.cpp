@@ -77,10 +77,7 @@ void build_shared(const PointCloud& input, const HoleDetectionResult& holes,
   // A depth frame's camera, at the origin, sees each of its points: their normals face it. The
   // MST's outward rule turns a concave sheet's away from it, and its sign propagation can cross
   // depth jumps (docs/fill.md, session 9). An input's own normals are kept as they are.
-  if (s.frame && !s.measured_normals)
-    for (std::size_t i = 0; i < s.cloud.positions.size(); ++i)
-      if (s.cloud.normals[i].dot(s.cloud.positions[i]) > 0)
-        s.cloud.normals[i] = -s.cloud.normals[i];
+  if (s.frame && !s.measured_normals) face_the_camera(s.cloud.positions, s.cloud.normals);
   // From the graph rather than new tree queries: the same neighbours, so the same values.
   s.curvatures = s.graph.k >= CurvatureOptions{}.k
                      ? estimate_principal_curvatures(s.cloud, s.graph)

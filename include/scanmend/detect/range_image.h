@@ -69,6 +69,10 @@ struct ImageGap {
   float jump_share = 0;
 };
 
+/// Turns each of `normals` (#P, one per point of a depth frame in camera coordinates) to face
+/// the camera at the origin, which sees every point of its frame.
+void face_the_camera(std::span<const Vec3f> pts, std::span<Vec3f> normals);
+
 /// The frame's outline: the points of the valid pixels on the image's edge or 8-adjacent to an
 /// empty pixel connected to it (4-connected through empty pixels), increasing.
 std::vector<Index> frame_outline(const RangeImage& image);
