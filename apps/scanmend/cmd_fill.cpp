@@ -184,7 +184,10 @@ Handler add_fill_command(CLI::App& app, Session& session) {
                   "Blend copies into the rim's smooth surface over this many rim spacings (0: off)")
       ->check(CLI::Range(0.0f, 100.0f));
   sub->add_flag("--rim-spline-gcv", o.cross_validate_hole_spline,
-                "Smooth the hole's surface by cross-validation (depth cameras' quantised frames)");
+                "Smooth the hole's surface by cross-validation (automatic on quantised frames)");
+  sub->add_flag("!--continuous-depth", o.depth_levels,
+                "On a depth frame with quantised depths: keep the copy's geometry and continuous "
+                "depths, not the frame's depth levels");
   sub->add_flag(
       "!--off-lattice", o.depth_frame_lattice,
       "Keep a depth frame's new points where the fill puts them, not on its pixel lattice");

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iomanip>
 #include <sstream>
 
 #include "fill_internal.h"
@@ -72,14 +73,17 @@ void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
   const bool colored = s.cloud.has_colors();
   const ThinPlateSpline& spline = !context_done && h.slope_spline ? *h.slope_spline : h.spline;
   const LocalFrame& frame = h.frame;
+  // On a quantised depth frame the copied heights are another place's steps (HoleSetup::
+  // depth_step): the smooth surface is the geometry, the copy keeps the colour.
+  const bool smooth_geometry = h.depth_step > 0;
   for (std::size_t k = 0; k < h.samples.size(); ++k) {
     SampleValue& v = values[k];
     const float x = h.samples[k].x(), y = h.samples[k].y();
-    if (!v.covered) {
+    if (!v.covered || smooth_geometry) {
       v.h = spline.height(x, y);
       const Eigen::Vector2f g = spline.gradient(x, y);
       v.normal = Vec3f(-g.x(), -g.y(), 1.f).normalized();
-      if (context_done) ++rep.uncovered_samples;
+      if (context_done && !v.covered) ++rep.uncovered_samples;
     }
     const Vec3f world = frame.to_world(Vec3f(x, y, v.h));
     if (std::sqrt(s.tree->nearest(world).sq_distance) <
@@ -210,6 +214,14 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
                                 rep, values, harmonic_color);
   }
   rep.method = context_done ? FillMethod::Context : FillMethod::Smooth;
+  rep.depth_step = h.depth_step;
+  if (context_done && h.depth_step > 0) {
+    std::ostringstream why;
+    why << std::setprecision(2) << "depth frame quantised in steps of " << h.depth_step
+        << " spacings: the copy gives the colour, the geometry is the rim's smoothed surface on "
+           "the frame's depth levels";
+    rep.reason = why.str();
+  }
   lift_samples(s, h, values, context_done, harmonic_color, options, out);
   const auto t_remainder = Clock::now();
   cover_remainder(s, h, options, out);
@@ -298,10 +310,16 @@ FillResult fill_holes(const FillPreparation& prep, const FillOptions& options) {
     for (HoleOutput& o : outputs)
       resample_on_lattice(*s.frame, claimed, o);
   }
-  // The scan's noise, last: on a frame, along the rays of the pixels just chosen.
+  // The scan's noise, then a quantised frame's depth levels: on a frame, along the rays of the
+  // pixels just chosen.
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(todo.size()); ++i)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(todo.size()); ++i) {
     match_scan_noise(s, *todo[i], options, outputs[i]);
+    // The frame's quantisation, after its noise: the depths the sensor would have stored.
+    HoleOutput& o = outputs[i];
+    if (o.report.depth_step > 0)
+      snap_to_depth_levels(s.depth_levels, kMaxDepthStepSpacings * o.report.sample_spacing, o);
+  }
   for (HoleOutput& o : outputs) {
     PointCloud part;
     part.positions = std::move(o.positions);

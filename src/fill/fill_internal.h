@@ -40,6 +40,8 @@ struct FillPreparation::Impl {
   bool measured_normals = false;
   /// The input's pixel lattice when it is one depth frame (FillOptions::depth_frame_lattice).
   std::optional<RangeImage> frame;
+  /// The frame's depth levels when its depths are quantised (depth_levels); empty otherwise.
+  std::vector<float> depth_levels;
   SelectContext ctx;  // points into the members above
 
   struct CachedRanking {
@@ -93,6 +95,10 @@ struct HoleSetup {
   /// The smooth fill's surface when the input has its own normals: the band's heights and
   /// slopes (fit_rim_spline, FillOptions::rim_slope_spacings). Unset: `spline`.
   std::optional<ThinPlateSpline> slope_spline;
+  /// The depth frame's level step at the band's depths over sample_spacing, when at least
+  /// kMinDepthStepSpacings (FillOptions::depth_levels); 0 otherwise. Set, the steps are the
+  /// band's detail: `spline` is smoothed by cross-validation and is the fill's geometry.
+  float depth_step = 0;
 
   /// The indices into `world` of its points within spline_reach of the rim (all of them when
   /// fewer than 12 are): the points the hole's thin-plate spline is fitted to.
@@ -176,6 +182,28 @@ struct HoleOutput {
 /// of the new points around it crosses it, with their weighted normal and colour. Pixels set in
 /// `claimed` (#pixels; by earlier holes) are skipped, and the ones used are set.
 void resample_on_lattice(const RangeImage& image, std::vector<char>& claimed, HoleOutput& out);
+
+/// The distinct depths (z) of `pts`, increasing, when the points share them (a depth camera's
+/// integer depths: at least 16 points per level on average); empty otherwise.
+std::vector<float> depth_levels(std::span<const Vec3f> pts);
+
+/// The gap between the `levels` around depth z (lo ≤ z < hi); infinite outside their range.
+float level_step(std::span<const float> levels, float z);
+
+/// The median level_step at the depths of `pts` (0 when none lies within the levels' range).
+float median_level_step(std::span<const float> levels, std::span<const Vec3f> pts);
+
+/// z moved to the nearer of the `levels` around it, when these are at most `max_step` apart.
+float snap_to_level(std::span<const float> levels, float z, float max_step);
+
+/// Moves each of a hole's new points along its ray from the camera onto the nearer depth level
+/// (snap_to_level): the fill continues the frame's quantisation steps.
+void snap_to_depth_levels(std::span<const float> levels, float max_step, HoleOutput& out);
+
+/// A hole's depth steps count (HoleSetup::depth_step) from this fraction of the rim spacing.
+inline constexpr float kMinDepthStepSpacings = 0.25f;
+/// Levels farther apart than this (× the rim spacing) are not one step of the sensor.
+inline constexpr float kMaxDepthStepSpacings = 3.0f;
 
 /// RMS over `queries` of the height of the quadric fitted, in the PCA frame of each query's 16
 /// nearest `points` (the query among them when it is one), at the query: the scan's roughness

@@ -70,6 +70,7 @@ void build_shared(const PointCloud& input, const HoleDetectionResult& holes,
   s.cloud.normals = oriented_normals(input, holes, s.graph, s.measured_normals);
   // Once per preparation: `scanmend serve` fills one hole per call.
   s.frame = recover_range_image(s.cloud.positions, s.graph);
+  if (s.frame) s.depth_levels = fill_detail::depth_levels(s.cloud.positions);
   for (Vec3f& v : s.cloud.normals) {
     const float l = v.norm();
     v = l > 0 ? Vec3f(v / l) : Vec3f(Vec3f::UnitZ());

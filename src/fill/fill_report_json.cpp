@@ -92,6 +92,7 @@ nlohmann::json fill_report_to_json(const FillResult& result, const PointCloud& c
          {"remainder_points", h.remainder_points},
          {"remainder_seconds", h.remainder_seconds},
          {"on_lattice", h.on_lattice},
+         {"depth_step", h.depth_step},
          {"rim_roughness", h.rim_roughness},
          {"noise_sigma", h.noise_sigma},
          {"seconds", h.seconds}});

@@ -215,8 +215,15 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   std::vector<Vec3f> fit_local;
   for (Index i : fit)
     fit_local.push_back(h.band_local[i]);
+  // A depth frame's quantisation steps are the sensor's: the interpolating spline would carry
+  // the band's steps into the hole (docs/fill.md, "Session 11: a depth frame's depth levels").
+  h.depth_step = 0;
+  if (options.depth_levels && !s.depth_levels.empty()) {
+    const float step = median_level_step(s.depth_levels, h.band_pos) / h.sample_spacing;
+    if (step >= kMinDepthStepSpacings) h.depth_step = step;
+  }
   h.spline = fit_spline(fit_local, options.max_spline_points, h.band_outer,
-                        options.cross_validate_hole_spline);
+                        options.cross_validate_hole_spline || h.depth_step > 0);
   // With the input's own normals, the smooth fill also fits the band's slopes (FillOptions::
   // rim_slope_spacings; docs/fill.md "Session 5: shape under domes"): the heights of a band 3
   // spacings wide fix the rim's slope only loosely, and the middle of a dome is an extrapolation

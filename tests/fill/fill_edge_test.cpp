@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fill_scenes.h"
 #include "scanmend/core/hash_random.h"
 #include "scanmend/fill/fill_holes.h"
 #include "scanmend/io/ply.h"
@@ -19,6 +20,8 @@
 
 namespace scanmend {
 namespace {
+
+using test::ball_hole;
 
 constexpr float kEdgeX = 40.f, kWallDepth = 14.f;
 // The wall leans back under the top (an overhang, as at the rocker arm's creases): its normal
@@ -49,18 +52,6 @@ float surface_distance(const Vec3f& p) {
   const float top = p.x() <= kEdgeX ? std::abs(p.z()) : to_edge;
   const float wall = (p - e).dot(kWallDown) >= 0 ? std::abs((p - e).dot(kWallNormal)) : to_edge;
   return std::min(top, wall);
-}
-
-/// The hole a ball of `radius` at `center` leaves in `cloud`, described as the detector would:
-/// its rim is the remaining points within `reach` of the ball.
-Hole ball_hole(const PointCloud& cloud, int id, const Vec3f& center, float radius, float reach) {
-  Hole hole;
-  hole.id = id;
-  hole.center = center;
-  hole.radius = radius;
-  for (Index i = 0; i < cloud.size(); ++i)
-    if ((cloud.positions[i] - center).norm() < radius + reach) hole.boundary.push_back(i);
-  return hole;
 }
 
 /// The smooth fill, its surface scored without the scan's noise continued on it.

@@ -18,6 +18,19 @@ inline Vec3f stripes(float x, float /*y*/) {
   return std::abs(t) < 2.f ? Vec3f(0.9f, 0.1f, 0.1f) : Vec3f(0.1f, 0.2f, 0.9f);
 }
 
+/// The hole a ball of `radius` at `center` leaves in `cloud`, described as the detector would:
+/// its rim is the remaining points within `reach` of the ball.
+inline Hole ball_hole(const PointCloud& cloud, int id, const Vec3f& center, float radius,
+                      float reach) {
+  Hole hole;
+  hole.id = id;
+  hole.center = center;
+  hole.radius = radius;
+  for (Index i = 0; i < cloud.size(); ++i)
+    if ((cloud.positions[i] - center).norm() < radius + reach) hole.boundary.push_back(i);
+  return hole;
+}
+
 /// Punches holes (planar radius `radius` around each centre) into a height field and describes
 /// them as the detector would: rim = the remaining points within 1.2 spacings of the cut,
 /// border = points within 1.5 of the grid's edge.

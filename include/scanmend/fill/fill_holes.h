@@ -61,6 +61,9 @@ struct HoleFillReport {
   /// The new points were moved onto the empty pixels of a depth frame's lattice
   /// (FillOptions::depth_frame_lattice); the counts above are those before.
   bool on_lattice = false;
+  /// The depth frame's level step at the hole over the rim spacing when the fill followed the
+  /// frame's quantised depths (FillOptions::depth_levels), 0 otherwise.
+  float depth_step = 0;
   /// The rim band's roughness (world units; FillOptions::match_noise), and the standard
   /// deviation of the noise the new points were given to match it (0 when none).
   double rim_roughness = 0, noise_sigma = 0;

@@ -1,0 +1,207 @@
+// A depth frame whose depths are quantised (a sensor's integer depths): the fill follows the
+// surface under the steps and puts its new points on the frame's levels (docs/fill.md,
+// "Session 11: a depth frame's depth levels").
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <optional>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+#include "fill_scenes.h"
+#include "scanmend/core/hash_random.h"
+#include "scanmend/fill/fill_holes.h"
+#include "scanmend/io/ply.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/spacing.h"
+#include "support/data_path.h"
+#include "support/fixtures.h"
+
+namespace scanmend {
+namespace {
+
+constexpr int kWidth = 120, kHeight = 100;
+constexpr float kPitch = 1.0f / 200.0f;
+// The wall's points are about 0.011 apart: steps of 0.7 of that, as the Kinect frame's near its
+// holes (0.74–1.3 rim spacings).
+constexpr float kStep = 0.008f;
+
+bool in_dropout(int col, int row) {
+  return std::hypot(float(col - 60), float(row - 50)) < 11.0f;
+}
+
+// A wall leaning away from the camera, 2 m away: z = 2 + 0.6 x.
+float wall_depth(int col, int row) {
+  const Vec3f d = test::depth_frame_ray(kWidth, kHeight, kPitch, float(col), float(row));
+  return 2.0f / (1.0f - 0.6f * d.x());
+}
+
+float quantised(float z) {
+  return kStep * std::round(z / kStep);
+}
+
+// The sensor's depth noise, a third of a step (deterministic per pixel), before it stores the
+// depth: quantised without it, a tilted plane's steps alias into a pattern no fit undoes.
+float noise(int col, int row) {
+  const std::size_t i = std::size_t(row) * kWidth + std::size_t(col);
+  const double u1 = 1.0 - unit_hash(2 * i), u2 = unit_hash(2 * i + 1);
+  return 0.33f * kStep *
+         float(std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));
+}
+
+PointCloud quantised_wall() {
+  return test::sample_depth_frame(
+      kWidth, kHeight, kPitch,
+      [](int c, int r) { return quantised(wall_depth(c, r) + noise(c, r)); },
+      [](int c, int r) { return !in_dropout(c, r); });
+}
+
+// A wall turned about both image axes, so that no two pixels share a depth.
+PointCloud continuous_wall() {
+  return test::sample_depth_frame(
+      kWidth, kHeight, kPitch,
+      [](int c, int r) {
+        const Vec3f d = test::depth_frame_ray(kWidth, kHeight, kPitch, float(c), float(r));
+        return 2.0f / (1.0f - 0.6f * d.x() - 0.3f * d.y());
+      },
+      [](int c, int r) { return !in_dropout(c, r); });
+}
+
+// The dropout as the detector describes it: the frame's points next to an empty pixel.
+HoleDetectionResult dropout_hole(const PointCloud& frame) {
+  HoleDetectionResult holes;
+  Hole hole;
+  hole.id = 0;
+  for (Index i = 0; i < frame.size(); ++i) {
+    const Vec3f& p = frame.positions[i];
+    const int c = int(std::lround(p.x() / p.z() / kPitch + 0.5f * kWidth));
+    const int r = int(std::lround(p.y() / p.z() / kPitch + 0.5f * kHeight));
+    if (in_dropout(c + 1, r) || in_dropout(c - 1, r) || in_dropout(c, r + 1) ||
+        in_dropout(c, r - 1))
+      hole.boundary.push_back(i);
+  }
+  Vec3f center = Vec3f::Zero();
+  for (Index i : hole.boundary)
+    center += frame.positions[i];
+  hole.center = center / float(hole.boundary.size());
+  for (Index i : hole.boundary)
+    hole.radius = std::max(hole.radius, (frame.positions[i] - hole.center).norm());
+  holes.holes.push_back(hole);
+  holes.spacing = estimate_spacing(KdTree(frame.positions)).median_kth;
+  return holes;
+}
+
+std::pair<int, int> pixel_of(const Vec3f& p) {
+  return {int(std::lround(p.x() / p.z() / kPitch + 0.5f * kWidth)),
+          int(std::lround(p.y() / p.z() / kPitch + 0.5f * kHeight))};
+}
+
+struct DepthScore {
+  double on_true_level = 0;  // share of new points at the depth the sensor stores there
+  double mean_error = 0;     // mean |z − the wall's z| over the step
+};
+
+DepthScore score(const FillResult& fill) {
+  DepthScore s;
+  for (const Vec3f& p : fill.added.positions) {
+    const auto [c, r] = pixel_of(p);
+    s.on_true_level += std::abs(p.z() - quantised(wall_depth(c, r))) < 1e-4f * p.z();
+    s.mean_error += std::abs(p.z() - wall_depth(c, r)) / kStep;
+  }
+  s.on_true_level /= double(fill.added.size());
+  s.mean_error /= double(fill.added.size());
+  return s;
+}
+
+TEST(FillDepthLevels, AQuantisedFrameIsFilledOnTheLevelsTheSensorWouldStore) {
+  const PointCloud frame = quantised_wall();
+  const HoleDetectionResult holes = dropout_hole(frame);
+  FillOptions options;
+  options.match_noise = false;  // the levels alone: no draws between them
+  const FillResult fill = fill_holes(frame, holes, options);
+  ASSERT_EQ(fill.holes.size(), 1u);
+  ASSERT_GT(fill.added.size(), 300u);
+  const HoleFillReport& rep = fill.holes[0];
+  EXPECT_TRUE(rep.on_lattice);
+  EXPECT_GT(rep.depth_step, 0.4f);
+  EXPECT_LT(rep.depth_step, 1.2f);
+  const DepthScore levels = score(fill);
+  options.depth_levels = false;
+  const FillResult free_depth = fill_holes(frame, holes, options);
+  EXPECT_EQ(free_depth.holes[0].depth_step, 0.f);
+  const DepthScore continuous = score(free_depth);
+  std::cout << "on the true level " << levels.on_true_level << " (continuous "
+            << continuous.on_true_level << "); mean depth error " << levels.mean_error
+            << " steps (continuous " << continuous.mean_error << ")\n";
+  // Measured: 0.97 of the new points on the level the sensor stores at their pixel, mean error
+  // 0.25 steps (quantising the true depth itself errs by 0.25); continuous depths: 0.03 and 0.53
+  // (the interpolating spline follows the band's steps).
+  EXPECT_GT(levels.on_true_level, 0.9);
+  EXPECT_LT(continuous.on_true_level, 0.1);
+  EXPECT_LT(levels.mean_error, 0.3);
+}
+
+TEST(FillDepthLevels, ContinuousDepthsAreLeftAsTheyAre) {
+  const PointCloud frame = continuous_wall();
+  const HoleDetectionResult holes = dropout_hole(frame);
+  FillOptions options;
+  const FillResult a = fill_holes(frame, holes, options);
+  options.depth_levels = false;
+  const FillResult b = fill_holes(frame, holes, options);
+  ASSERT_EQ(a.holes.size(), 1u);
+  EXPECT_TRUE(a.holes[0].on_lattice);
+  EXPECT_EQ(a.holes[0].depth_step, 0.f);
+  EXPECT_EQ(a.added.positions, b.added.positions);
+}
+
+// The benchmark's Kinect frame (TUM RGB-D, depths in millimetres) with a hole of 22 spacings
+// punched into its table top: each new point lies on the ray of one removed point, so its depth
+// error is read pixel by pixel.
+TEST(FillDepthLevelsRealData, KinectTableHoleFollowsTheTableNotTheSteps) {
+  SCANMEND_REQUIRE_DATA(path, "kinect_tabletop_rgb.ply");
+  const PointCloud full = read_ply(path).cloud;
+  const Vec3f center(-0.10666f, 0.14287f, 0.60718f);  // bench hole 1 of the colour group
+  const float radius = 0.04f;
+  const float s = estimate_spacing(KdTree(full.positions)).median_kth;
+  std::vector<Index> keep;
+  std::vector<Vec3f> removed;
+  for (Index i = 0; i < full.size(); ++i)
+    if ((full.positions[i] - center).norm() < radius) {
+      removed.push_back(full.positions[i]);
+    } else {
+      keep.push_back(i);
+    }
+  const PointCloud cloud = select_points(full, keep);
+  HoleDetectionResult holes;
+  holes.holes.push_back(test::ball_hole(cloud, 0, center, radius, 1.2f * s));
+  holes.spacing = s;
+  std::vector<Vec3f> rays;
+  for (const Vec3f& q : removed)
+    rays.push_back(q.normalized());
+  const KdTree truth(rays);
+  // Mean distance along the ray from each new point to the removed point on the nearest ray
+  // (the same pixel).
+  const auto depth_error = [&](const FillResult& f) {
+    double sum = 0;
+    for (const Vec3f& p : f.added.positions)
+      sum += std::abs(p.norm() - removed[truth.nearest(p.normalized()).index].norm());
+    return sum / double(f.added.size()) / s;
+  };
+  FillOptions options;
+  const FillResult levels = fill_holes(cloud, holes, options);
+  options.depth_levels = false;
+  const FillResult continuous = fill_holes(cloud, holes, options);
+  ASSERT_EQ(levels.holes.size(), 1u);
+  EXPECT_GT(levels.holes[0].depth_step, 0.25f);
+  EXPECT_EQ(continuous.holes[0].depth_step, 0.f);
+  const double e_levels = depth_error(levels), e_continuous = depth_error(continuous);
+  std::cout << "Kinect hole: " << levels.added.size() << " new points for " << removed.size()
+            << " removed; depth error " << e_levels << " s (continuous " << e_continuous
+            << " s), depth step " << levels.holes[0].depth_step << " spacings\n";
+  EXPECT_GT(levels.added.size(), removed.size() * 9 / 10);
+  EXPECT_LT(e_levels, 0.9 * e_continuous);
+}
+
+}  // namespace
+}  // namespace scanmend
