@@ -213,15 +213,19 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
     context_done = copy_context(s, h, *ranking, geometry_choice, color_choice, by_hand, options,
                                 rep, values, harmonic_color);
   }
-  rep.method = context_done ? FillMethod::Context : FillMethod::Smooth;
   rep.depth_step = h.depth_step;
-  if (context_done && h.depth_step > 0) {
+  if (h.depth_step > 0) {
+    // The copy's steps lie at other depths: the geometry is the smooth surface, and a copy whose
+    // colour was gated too gives nothing (HoleSetup::depth_step).
+    const bool copied_color = context_done && s.cloud.has_colors() && !harmonic_color;
     std::ostringstream why;
-    why << std::setprecision(2) << "depth frame quantised in steps of " << h.depth_step
-        << " spacings: the copy gives the colour, the geometry is the rim's smoothed surface on "
-           "the frame's depth levels";
+    why << rep.reason << "; depth frame quantised in steps of " << std::setprecision(2)
+        << h.depth_step << " spacings: the geometry is the rim's smoothed surface on its depth "
+        << (copied_color ? "levels, the colour the copy's" : "levels");
     rep.reason = why.str();
+    context_done = copied_color;
   }
+  rep.method = context_done ? FillMethod::Context : FillMethod::Smooth;
   lift_samples(s, h, values, context_done, harmonic_color, options, out);
   const auto t_remainder = Clock::now();
   cover_remainder(s, h, options, out);
