@@ -71,11 +71,12 @@ void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
                   const FillOptions& options, HoleOutput& out) {
   HoleFillReport& rep = out.report;
   const bool colored = s.cloud.has_colors();
-  const ThinPlateSpline& spline = !context_done && h.slope_spline ? *h.slope_spline : h.spline;
-  const LocalFrame& frame = h.frame;
   // On a quantised depth frame the copied heights are another place's steps (HoleSetup::
-  // depth_step): the smooth surface is the geometry, the copy keeps the colour.
+  // depth_step): the cross-validated surface is the geometry, the copy keeps the colour.
   const bool smooth_geometry = h.depth_step > 0;
+  const ThinPlateSpline& spline =
+      !context_done && h.slope_spline && !smooth_geometry ? *h.slope_spline : h.spline;
+  const LocalFrame& frame = h.frame;
   for (std::size_t k = 0; k < h.samples.size(); ++k) {
     SampleValue& v = values[k];
     const float x = h.samples[k].x(), y = h.samples[k].y();

@@ -142,6 +142,28 @@ TEST(FillDepthLevels, AQuantisedFrameIsFilledOnTheLevelsTheSensorWouldStore) {
   EXPECT_LT(levels.mean_error, 0.3);
 }
 
+// A frame that carries its own normals (the wall's exact ones): the smooth fill would fit the
+// rim's slopes with a nearly interpolating spline (FillOptions::rim_slope_spacings), which
+// follows the steps; on a quantised frame the cross-validated surface is the geometry instead.
+TEST(FillDepthLevels, AQuantisedFrameWithItsOwnNormalsIsFilledOnItsLevelsToo) {
+  PointCloud frame = quantised_wall();
+  const Vec3f n = Vec3f(0.6f, 0.f, -1.f).normalized();  // z = 2 + 0.6 x, toward the camera
+  frame.normals.assign(frame.size(), n);
+  const HoleDetectionResult holes = dropout_hole(frame);
+  FillOptions options;
+  options.method = FillMethod::Smooth;
+  options.match_noise = false;
+  const FillResult fill = fill_holes(frame, holes, options);
+  ASSERT_EQ(fill.holes.size(), 1u);
+  ASSERT_GT(fill.added.size(), 300u);
+  EXPECT_GT(fill.holes[0].depth_step, 0.4f);
+  const DepthScore levels = score(fill);
+  std::cout << "with normals: on the true level " << levels.on_true_level << ", mean depth error "
+            << levels.mean_error << " steps\n";
+  EXPECT_GT(levels.on_true_level, 0.9);
+  EXPECT_LT(levels.mean_error, 0.3);
+}
+
 TEST(FillDepthLevels, ContinuousDepthsAreLeftAsTheyAre) {
   const PointCloud frame = continuous_wall();
   const HoleDetectionResult holes = dropout_hole(frame);
