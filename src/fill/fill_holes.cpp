@@ -64,6 +64,21 @@ std::vector<Vec3f> copy_colors(const FillPreparation::Impl& s, const HoleSetup& 
   return out;
 }
 
+/// The colour gate (FillOptions::min_color_similarity): without a colour choice, the best colour
+/// candidate matches its rim annulus too poorly to be copied, and the new points' colours are
+/// harmonic from the rim instead.
+bool color_gated(const FillPreparation::Impl& s, const CandidateRanking& ranking,
+                 const PatchChoice* color_choice, const FillOptions& options) {
+  return s.cloud.has_colors() && !color_choice && !ranking.color.empty() &&
+         ranking.color.front().score < options.min_color_similarity;
+}
+
+void say_color_gated(std::ostream& why, const CandidateRanking& ranking,
+                     const FillOptions& options) {
+  why << "colour harmonic from the rim (best colour candidate score " << ranking.color.front().score
+      << " below " << options.min_color_similarity << ")";
+}
+
 /// Lifts the samples to the copy's heights (or the thin-plate spline's where the copy did not
 /// reach, or for the smooth method) and drops those on existing points.
 void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
@@ -138,8 +153,7 @@ bool copy_context(const FillPreparation::Impl& s, const HoleSetup& h,
   }
   const bool colored = s.cloud.has_colors();
   std::vector<Vec3f> colors;
-  harmonic_color = colored && !color_choice && !ranking.color.empty() &&
-                   ranking.color.front().score < options.min_color_similarity;
+  harmonic_color = color_gated(s, ranking, color_choice, options);
   if (harmonic_color) {
     // The warp still needs per-point colours; the harmonic solve replaces them below.
     for (Index i : geometry.source)
@@ -159,9 +173,10 @@ bool copy_context(const FillPreparation::Impl& s, const HoleSetup& h,
     why << (by_hand ? "chosen" : "best") << " geometry candidate (rank "
         << geometry_choice.candidate_rank << ") score " << geometry.report.candidate.score;
   }
-  if (harmonic_color)
-    why << "; colour harmonic from the rim (best colour candidate score "
-        << ranking.color.front().score << " below " << options.min_color_similarity << ")";
+  if (harmonic_color) {
+    why << "; ";
+    say_color_gated(why, ranking, options);
+  }
   rep.reason = why.str();
   return true;
 }
@@ -209,6 +224,17 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
     std::ostringstream why;
     why << "best candidate score " << ranking->geometry.front().score << " below minimum "
         << options.min_similarity;
+    rep.reason = why.str();
+  } else if (!by_hand && h.depth_step > 0 &&
+             (!s.cloud.has_colors() || color_gated(s, *ranking, color_choice, options))) {
+    // A quantised frame's geometry is its smooth surface (HoleSetup::depth_step): a copy would
+    // give nothing, its colour being gated or absent.
+    std::ostringstream why;
+    if (s.cloud.has_colors()) {
+      say_color_gated(why, *ranking, options);
+    } else {
+      why << "no colour to copy";
+    }
     rep.reason = why.str();
   } else {
     context_done = copy_context(s, h, *ranking, geometry_choice, color_choice, by_hand, options,
