@@ -13,6 +13,11 @@
 namespace scanmend::fill_detail {
 namespace {
 
+// A first-fill point is covered by a remainder point within kCoveredReach (× the rim spacing)
+// that lies less than kCoveredTangential from its normal's line and more than kCoveredNormal
+// along it: over or under it, not beside it in the same sheet.
+constexpr float kCoveredReach = 2.0f, kCoveredTangential = 0.7f, kCoveredNormal = 0.3f;
+
 /// The existing surface near the hole: input points of its ball, then the new points so far.
 struct Pool {
   std::vector<Vec3f> pos, nrm, col;
@@ -210,6 +215,47 @@ KeptPatches keep_apart(std::span<const HoleOutput> patches, float min_gap, bool 
   return result;
 }
 
+/// Drops the points of `out` before `first_later` that a later point lies over or under (within
+/// `reach` of it, less than `tangential` from its normal's line and more than `normal` along it),
+/// keeping the order of the rest; returns how many it dropped. The later patch was fitted in a
+/// plane facing its own part of the rim; the earlier point there is where a height field ran on
+/// past a crease or over a fold (docs/fill.md, "Session 11: one layer where patches overlap").
+std::size_t drop_covered(std::size_t first_later, float reach, float tangential, float normal,
+                         bool colored, HoleOutput& out) {
+  const std::size_t n = out.positions.size();
+  if (first_later == 0 || first_later >= n) return 0;
+  const std::vector<Vec3f> later(out.positions.begin() + std::ptrdiff_t(first_later),
+                                 out.positions.end());
+  const KdTree tree(later);
+  std::vector<Neighbor> nb;
+  std::vector<char> drop(first_later, 0);
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < first_later; ++i) {
+    const Vec3f& p = out.positions[i];
+    const Vec3f& m = out.normals[i];
+    tree.radius(p, reach, nb);
+    drop[i] = std::any_of(nb.begin(), nb.end(), [&](const Neighbor& q) {
+      const Vec3f d = later[q.index] - p;
+      const float along = d.dot(m);
+      return std::abs(along) > normal && (d - along * m).squaredNorm() < tangential * tangential;
+    });
+    dropped += drop[i];
+  }
+  if (dropped == 0) return 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i < first_later && drop[i]) continue;
+    out.positions[k] = out.positions[i];
+    out.normals[k] = out.normals[i];
+    if (colored) out.colors[k] = out.colors[i];
+    ++k;
+  }
+  out.positions.resize(k);
+  out.normals.resize(k);
+  if (colored) out.colors.resize(k);
+  return dropped;
+}
+
 }  // namespace
 
 void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const FillOptions& options,
@@ -241,6 +287,7 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
   for (std::size_t i = 0; i < out.positions.size(); ++i)
     test.push_back(ball.size() + i);
   std::sort(test.begin(), test.end());
+  const std::size_t first_round = out.positions.size();
   for (int round = 2; round <= options.cover_rounds; ++round) {
     const Pool pool = make_pool(s, ball, out);
     std::vector<std::size_t> open;
@@ -290,6 +337,11 @@ void cover_remainder(const FillPreparation::Impl& s, const HoleSetup& h, const F
     rep.rounds = round;
     rep.remainder_points += kept.points;
   }
+  // One layer where a later patch overlaps the first fill's edge: the first fill's points under
+  // it go.
+  rep.replaced_points =
+      drop_covered(first_round, kCoveredReach * a, kCoveredTangential * a, kCoveredNormal * a,
+                   colored && out.colors.size() == out.positions.size(), out);
 }
 
 }  // namespace scanmend::fill_detail

@@ -90,6 +90,7 @@ nlohmann::json fill_report_to_json(const FillResult& result, const PointCloud& c
          {"rounds", h.rounds},
          {"remainder_patches", h.remainder_patches},
          {"remainder_points", h.remainder_points},
+         {"replaced_points", h.replaced_points},
          {"remainder_seconds", h.remainder_seconds},
          {"on_lattice", h.on_lattice},
          {"depth_step", h.depth_step},

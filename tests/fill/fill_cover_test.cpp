@@ -124,10 +124,15 @@ TEST(CoverRemainder, HoleAcrossAThinPlatesEdgeIsCoveredOnAllThreeFaces) {
   EXPECT_GT(r.remainder_points, 0u);
   EXPECT_EQ(r.points_added, all.added.size());
   EXPECT_LT(miss_all, 0.05);
-  // The first round's points are kept as they were; the remainder comes after them.
-  ASSERT_GE(all.added.size(), first.added.size());
-  for (std::size_t i = 0; i < first.added.size(); ++i)
-    ASSERT_EQ(all.added.positions[i], first.added.positions[i]);
+  // The first round's points are kept as they were, in order, but for those a remainder patch
+  // lies over or under (replaced_points); the remainder comes after them.
+  ASSERT_EQ(all.added.size(), first.added.size() - r.replaced_points + r.remainder_points);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < first.added.size() - r.replaced_points; ++i, ++j) {
+    while (j < first.added.size() && first.added.positions[j] != all.added.positions[i])
+      ++j;
+    ASSERT_LT(j, first.added.size()) << "first-round point " << i << " changed or out of order";
+  }
   // Nothing stacked on the scan or on each other (the density rule, 0.6 spacing).
   const auto [to_input, to_new] = closest(e, all.added);
   EXPECT_GE(to_input, 0.55f);

@@ -93,10 +93,57 @@ TEST(FillEdge, AHoleOverAnEdgeStaysOnTheSurface) {
   const double mean = sum / double(r.added.size());
   std::cout << r.added.size() << " new points for " << removed.size() << " removed; mean distance "
             << mean << ", " << off << " farther than a spacing\n";
-  // Measured 0.123 and 7.0 % (21 of 300); with the wall's rim left out of the outline 0.345
+  // Measured 0.122 and 7.5 % (21 of 279; 0.123 and 21 of 300 before the first fill's points
+  // under the wall's patch were dropped); with the wall's rim left out of the outline 0.345
   // and 12.7 % (41 of 324).
   EXPECT_LT(mean, 0.2);
   EXPECT_LT(double(off), 0.1 * double(r.added.size()));
+}
+
+/// Pairs of `pts` (unit `normals`) within `reach` of each other of which one lies over or under
+/// the other: less than `tangential` from its normal's line, more than `normal` along it.
+std::size_t stacked_pairs(const std::vector<Vec3f>& pts, const std::vector<Vec3f>& normals,
+                          float reach, float tangential, float normal) {
+  const KdTree tree(pts);
+  std::vector<Neighbor> nb;
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    tree.radius(pts[i], reach, nb);
+    for (const Neighbor& q : nb) {
+      if (q.index <= i) continue;
+      const Vec3f d = pts[q.index] - pts[i];
+      const float along = d.dot(normals[i]);
+      pairs += std::abs(along) > normal &&
+               (d - along * normals[i]).squaredNorm() < tangential * tangential;
+    }
+  }
+  return pairs;
+}
+
+// The same scene: the remainder's patch on the wall overlaps the first height field's edge over
+// it, and the first fill's points under it go (docs/fill.md, "Session 11: one layer where
+// patches overlap").
+TEST(FillEdge, PatchesOverlappingAtAnEdgeLeaveOneLayer) {
+  const PointCloud full = top_and_wall();
+  const Vec3f center(kEdgeX - 6.f, 30.f, 0.f);
+  const float radius = 8.f;
+  std::vector<Index> keep;
+  for (Index i = 0; i < full.size(); ++i)
+    if ((full.positions[i] - center).norm() >= radius) keep.push_back(i);
+  const PointCloud cloud = select_points(full, keep);
+  HoleDetectionResult holes;
+  holes.holes.push_back(ball_hole(cloud, 0, center, radius, 1.2f));
+  const FillResult r = fill_holes(cloud, holes, smooth_fill());
+  ASSERT_EQ(r.holes.size(), 1u);
+  const HoleFillReport& h = r.holes[0];
+  const float a = h.sample_spacing;
+  const std::size_t stacked =
+      stacked_pairs(r.added.positions, r.added.normals, 2 * a, 0.7f * a, 0.3f * a);
+  std::cout << h.points_added << " points, " << h.remainder_points << " of the remainder, "
+            << h.replaced_points << " first-fill points replaced; stacked pairs " << stacked
+            << '\n';
+  EXPECT_GT(h.replaced_points, 0u);
+  EXPECT_EQ(stacked, 0u);
 }
 
 /// Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
@@ -195,7 +242,8 @@ TEST(FillEdgeRealData, NoisyCreaseHolesAreCoveredNearTheSurface) {
               << remainder / double(std::max<std::size_t>(h.remainder_points, 1)) << '\n';
     mean.push_back(all / double(h.points_added));
   }
-  // Measured 1.66 (remainder 2.47) and 0.955; with the planes of the loops' mean normal over
+  // Measured 1.51 (remainder 2.47) and 0.982 (1.66 and 0.955 while the first fill's points
+  // under remainder patches stayed, session 10); with the planes of the loops' mean normal over
   // all their points, 1.93 (remainder 3.10) and 0.954.
   EXPECT_LT(mean[0], 1.8);
   EXPECT_LT(mean[1], 1.1);

@@ -56,8 +56,10 @@ struct HoleFillReport {
   int rounds = 0;
   std::size_t remainder_patches = 0;  ///< smooth patches of rounds ≥ 2, each in its own plane
   std::size_t remainder_points = 0;   ///< points those patches added (part of points_added)
-  double remainder_seconds = 0;       ///< time of the rounds after the first (part of seconds)
-  float sample_spacing = 0;           ///< rim nearest-neighbour spacing used for the new samples
+  /// First-round points a remainder patch lay over or under, dropped (not in points_added).
+  std::size_t replaced_points = 0;
+  double remainder_seconds = 0;  ///< time of the rounds after the first (part of seconds)
+  float sample_spacing = 0;      ///< rim nearest-neighbour spacing used for the new samples
   /// The new points were moved onto the empty pixels of a depth frame's lattice
   /// (FillOptions::depth_frame_lattice); the counts above are those before.
   bool on_lattice = false;
