@@ -183,6 +183,10 @@ Handler add_fill_command(CLI::App& app, Session& session) {
   sub->add_option("--seam-feather", o.seam_feather_spacings,
                   "Blend copies into the rim's smooth surface over this many rim spacings (0: off)")
       ->check(CLI::Range(0.0f, 100.0f));
+  sub->add_option("--rim-texture", o.rim_texture_spacings,
+                  "Blend harmonic colours into the nearest rim colour over this many spacings "
+                  "(0: off)")
+      ->check(CLI::Range(0.0f, 100.0f));
   sub->add_flag("--rim-spline-gcv", o.cross_validate_hole_spline,
                 "Smooth the hole's surface by cross-validation (automatic on quantised frames)");
   sub->add_flag("!--continuous-depth", o.depth_levels,

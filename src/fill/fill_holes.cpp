@@ -79,6 +79,19 @@ void say_color_gated(std::ostream& why, const CandidateRanking& ranking,
       << " below " << options.min_color_similarity << ")";
 }
 
+/// Blends harmonic colours into the colour of the nearest input point over `reach` from the
+/// input (weight 1 − distance / reach): the harmonic solve averages the rim's colours a spacing
+/// inside it, and a textured rim's pattern stops at the seam (docs/fill.md, "Session 11: the
+/// rim's texture continues").
+void continue_rim_texture(const FillPreparation::Impl& s, float reach, HoleOutput& out) {
+  if (!(reach > 0) || out.colors.size() != out.positions.size()) return;
+  for (std::size_t i = 0; i < out.positions.size(); ++i) {
+    const Neighbor q = s.tree->nearest(out.positions[i]);
+    const float w = 1.f - std::sqrt(q.sq_distance) / reach;
+    if (w > 0) out.colors[i] = w * s.cloud.colors[q.index] + (1.f - w) * out.colors[i];
+  }
+}
+
 /// Lifts the samples to the copy's heights (or the thin-plate spline's where the copy did not
 /// reach, or for the smooth method) and drops those on existing points.
 void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
@@ -256,6 +269,8 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
   lift_samples(s, h, values, context_done, harmonic_color, options, out);
   const auto t_remainder = Clock::now();
   cover_remainder(s, h, options, out);
+  if (s.cloud.has_colors() && (!context_done || harmonic_color))
+    continue_rim_texture(s, options.rim_texture_spacings * s.spacing, out);
   rep.remainder_seconds = seconds_since(t_remainder);
   rep.points_added = out.positions.size();
   rep.seconds = seconds_since(t0);

@@ -14,6 +14,7 @@
 #include "fill_scenes.h"
 #include "scanmend/fill/smooth_fill.h"
 #include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/spacing.h"
 #include "support/fixtures.h"
 
 namespace scanmend {
@@ -326,6 +327,46 @@ TEST(FillHoles, StripedColourContinuesThroughTheHole) {
   const float e_ctx = mean_color_error(ctx.added), e_smooth = mean_color_error(smooth.added);
   std::cout << "stripes mean colour error: context " << e_ctx << ", harmonic " << e_smooth << '\n';
   EXPECT_LT(e_ctx, 0.4f * e_smooth);
+}
+
+// Harmonic colours blur the stripes within a few spacings of the rim; blended into the nearest
+// input point's colour there (FillOptions::rim_texture_spacings) the stripes run on into the
+// hole, and deeper inside the colours are the harmonic ones.
+TEST(FillHoles, HarmonicColoursContinueTheRimsTextureAtTheSeam) {
+  PointCloud cloud = test::sample_height_field(80, 80, 1.f, [](float, float) { return 0.f; });
+  for (const Vec3f& q : cloud.positions)
+    cloud.colors.push_back(stripes(q.x(), q.y()));
+  const Punched p = punch(cloud, {{40.f, 40.f}}, 9.f, [](float, float) { return 0.f; });
+  FillOptions options;
+  options.method = FillMethod::Smooth;
+  options.rim_texture_spacings = 0;
+  const FillResult plain = fill_holes(p.cloud, p.holes, options);
+  options.rim_texture_spacings = 4;
+  const FillResult blended = fill_holes(p.cloud, p.holes, options);
+  ASSERT_EQ(plain.added.positions, blended.added.positions);
+  const KdTree input(p.cloud.positions);
+  // The fill's spacing unit (the detector's, or estimated like this when the holes give none).
+  const float reach = 4 * estimate_spacing(input).median_kth;
+  double near_plain = 0, near_blended = 0;
+  std::size_t near = 0, deep = 0, deep_same = 0;
+  for (std::size_t i = 0; i < plain.added.size(); ++i) {
+    const Vec3f& q = plain.added.positions[i];
+    const float truth_error_plain = (plain.added.colors[i] - stripes(q.x(), q.y())).norm();
+    const float truth_error_blended = (blended.added.colors[i] - stripes(q.x(), q.y())).norm();
+    const float d = std::sqrt(input.nearest(q).sq_distance);
+    if (d < 0.5f * reach) {
+      near_plain += truth_error_plain, near_blended += truth_error_blended, ++near;
+    } else if (d > reach) {
+      ++deep;
+      deep_same += plain.added.colors[i] == blended.added.colors[i];
+    }
+  }
+  ASSERT_GT(near, 50u);
+  ASSERT_GT(deep, 20u);
+  std::cout << "stripes within 2 spacings of the rim: harmonic " << near_plain / double(near)
+            << ", blended " << near_blended / double(near) << '\n';
+  EXPECT_LT(near_blended, 0.7 * near_plain);
+  EXPECT_EQ(deep_same, deep);
 }
 
 TEST(FillHoles, SmoothFillOnSphereCapStaysOnTheSphere) {

@@ -84,6 +84,11 @@ struct FillOptions {
   /// "Session 6: the seam"). Deeper inside, the copy is kept as it is. The blend is at most a
   /// quarter of the hole's radius wide. 0: no blend.
   float seam_feather_spacings = 3.0f;
+  /// Harmonic colours (the smooth fill's, a gated copy's, the remainder's) are blended into the
+  /// nearest input point's colour over this many spacings from the input (weight 1 − d / reach):
+  /// the harmonic solve blurs a textured rim's pattern within a spacing of the seam (docs/fill.md,
+  /// "Session 11: the rim's texture continues"). 0: off.
+  float rim_texture_spacings = 4.0f;
   /// The hole's own thin-plate surface (the smooth fill's, and T_hole of a copy; not the slope
   /// spline of rim_slope_spacings) is smoothed by the λ of least generalized cross-validation
   /// score instead of nearly interpolating the rim band. Off by default: on the punched meshes
