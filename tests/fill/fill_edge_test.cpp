@@ -62,26 +62,34 @@ FillOptions smooth_fill() {
   return options;
 }
 
-// A ball 6 spacings from the edge, of radius 8, takes a disc off the top and a smaller one off
-// the wall. The wall's rim points face across the hole's plane; when the outline ignored them,
-// its sectors over the wall were interpolated from the top's rim, and the smooth surface ran on
-// past the edge into the air (docs/fill.md, session 10).
-TEST(FillEdge, AHoleOverAnEdgeStaysOnTheSurface) {
+/// The top and wall with a ball of radius 8 punched 6 spacings from the edge: a disc off the
+/// top and a smaller one off the wall.
+struct EdgeHole {
+  PointCloud cloud;
+  HoleDetectionResult holes;
+  std::size_t removed = 0;
+};
+
+EdgeHole ball_over_the_edge() {
   const PointCloud full = top_and_wall();
   const Vec3f center(kEdgeX - 6.f, 30.f, 0.f);
   const float radius = 8.f;
   std::vector<Index> keep;
-  std::vector<Vec3f> removed;
-  for (Index i = 0; i < full.size(); ++i) {
-    if ((full.positions[i] - center).norm() < radius)
-      removed.push_back(full.positions[i]);
-    else
-      keep.push_back(i);
-  }
-  const PointCloud cloud = select_points(full, keep);
-  HoleDetectionResult holes;
-  holes.holes.push_back(ball_hole(cloud, 0, center, radius, 1.2f));
-  const FillResult r = fill_holes(cloud, holes, smooth_fill());
+  for (Index i = 0; i < full.size(); ++i)
+    if ((full.positions[i] - center).norm() >= radius) keep.push_back(i);
+  EdgeHole e;
+  e.cloud = select_points(full, keep);
+  e.removed = full.size() - keep.size();
+  e.holes.holes.push_back(ball_hole(e.cloud, 0, center, radius, 1.2f));
+  return e;
+}
+
+// The wall's rim points face across the hole's plane; when the outline ignored them, its sectors
+// over the wall were interpolated from the top's rim, and the smooth surface ran on past the
+// edge into the air (docs/fill.md, session 10).
+TEST(FillEdge, AHoleOverAnEdgeStaysOnTheSurface) {
+  const EdgeHole e = ball_over_the_edge();
+  const FillResult r = fill_holes(e.cloud, e.holes, smooth_fill());
   ASSERT_GT(r.added.size(), 50u);
   std::size_t off = 0;
   double sum = 0;
@@ -91,7 +99,7 @@ TEST(FillEdge, AHoleOverAnEdgeStaysOnTheSurface) {
     if (d > 1.f) ++off;
   }
   const double mean = sum / double(r.added.size());
-  std::cout << r.added.size() << " new points for " << removed.size() << " removed; mean distance "
+  std::cout << r.added.size() << " new points for " << e.removed << " removed; mean distance "
             << mean << ", " << off << " farther than a spacing\n";
   // Measured 0.122 and 7.5 % (21 of 279; 0.123 and 21 of 300 before the first fill's points
   // under the wall's patch were dropped); with the wall's rim left out of the outline 0.345
@@ -124,16 +132,8 @@ std::size_t stacked_pairs(const std::vector<Vec3f>& pts, const std::vector<Vec3f
 // it, and the first fill's points under it go (docs/fill.md, "Session 11: one layer where
 // patches overlap").
 TEST(FillEdge, PatchesOverlappingAtAnEdgeLeaveOneLayer) {
-  const PointCloud full = top_and_wall();
-  const Vec3f center(kEdgeX - 6.f, 30.f, 0.f);
-  const float radius = 8.f;
-  std::vector<Index> keep;
-  for (Index i = 0; i < full.size(); ++i)
-    if ((full.positions[i] - center).norm() >= radius) keep.push_back(i);
-  const PointCloud cloud = select_points(full, keep);
-  HoleDetectionResult holes;
-  holes.holes.push_back(ball_hole(cloud, 0, center, radius, 1.2f));
-  const FillResult r = fill_holes(cloud, holes, smooth_fill());
+  const EdgeHole e = ball_over_the_edge();
+  const FillResult r = fill_holes(e.cloud, e.holes, smooth_fill());
   ASSERT_EQ(r.holes.size(), 1u);
   const HoleFillReport& h = r.holes[0];
   const float a = h.sample_spacing;
