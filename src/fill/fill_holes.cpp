@@ -94,14 +94,13 @@ void continue_rim_texture(const FillPreparation::Impl& s, float reach, HoleOutpu
 
 /// Lifts the samples to the copy's heights (or the thin-plate spline's where the copy did not
 /// reach, or for the smooth method) and drops those on existing points.
+/// `smooth_geometry`: the spline's heights everywhere, the copy's colours kept (a quantised depth
+/// frame, HoleSetup::depth_step).
 void lift_samples(const FillPreparation::Impl& s, const HoleSetup& h,
                   std::vector<SampleValue>& values, bool context_done, bool harmonic_color,
-                  const FillOptions& options, HoleOutput& out) {
+                  bool smooth_geometry, const FillOptions& options, HoleOutput& out) {
   HoleFillReport& rep = out.report;
   const bool colored = s.cloud.has_colors();
-  // On a quantised depth frame the copied heights are another place's steps (HoleSetup::
-  // depth_step): the cross-validated surface is the geometry, the copy keeps the colour.
-  const bool smooth_geometry = h.depth_step > 0;
   const ThinPlateSpline& spline =
       !context_done && h.slope_spline && !smooth_geometry ? *h.slope_spline : h.spline;
   const LocalFrame& frame = h.frame;
@@ -254,24 +253,31 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
                                 rep, values, harmonic_color);
   }
   rep.depth_step = h.depth_step;
+  // On a quantised depth frame a copy's heights are another place's steps (HoleSetup::
+  // depth_step): the smooth surface is the geometry, unless the user chose the patch, and a copy
+  // whose colour was gated too gives nothing.
+  const bool smooth_geometry = h.depth_step > 0 && !by_hand;
   if (h.depth_step > 0) {
-    // The copy's steps lie at other depths: the geometry is the smooth surface, and a copy whose
-    // colour was gated too gives nothing (HoleSetup::depth_step).
-    const bool copied_color = context_done && s.cloud.has_colors() && !harmonic_color;
     std::ostringstream why;
     why << rep.reason << "; depth frame quantised in steps of " << std::setprecision(2)
-        << h.depth_step << " spacings: the geometry is the rim's smoothed surface on its depth "
-        << (copied_color ? "levels, the colour the copy's" : "levels");
+        << h.depth_step << " spacings: ";
+    if (smooth_geometry) {
+      const bool copied_color = context_done && s.cloud.has_colors() && !harmonic_color;
+      why << "the geometry is the rim's smoothed surface on its depth levels"
+          << (copied_color ? ", the colour the copy's" : "");
+      context_done = copied_color;
+    } else {
+      why << "the new points lie on its depth levels";
+    }
     rep.reason = why.str();
-    context_done = copied_color;
   }
   rep.method = context_done ? FillMethod::Context : FillMethod::Smooth;
-  lift_samples(s, h, values, context_done, harmonic_color, options, out);
+  lift_samples(s, h, values, context_done, harmonic_color, smooth_geometry, options, out);
   const auto t_remainder = Clock::now();
   cover_remainder(s, h, options, out);
+  rep.remainder_seconds = seconds_since(t_remainder);
   if (s.cloud.has_colors() && (!context_done || harmonic_color))
     continue_rim_texture(s, options.rim_texture_spacings * s.spacing, out);
-  rep.remainder_seconds = seconds_since(t_remainder);
   rep.points_added = out.positions.size();
   rep.seconds = seconds_since(t0);
   return out;

@@ -1,10 +1,12 @@
 // A depth frame whose depths are quantised (a sensor's integer depths): the fill follows the
 // surface under the steps and puts its new points on the frame's levels (docs/fill.md,
 // "Session 11: a depth frame's depth levels").
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -162,6 +164,36 @@ TEST(FillDepthLevels, AQuantisedFrameWithItsOwnNormalsIsFilledOnItsLevelsToo) {
             << levels.mean_error << " steps\n";
   EXPECT_GT(levels.on_true_level, 0.9);
   EXPECT_LT(levels.mean_error, 0.3);
+}
+
+// A patch the user chose is pasted as chosen, its new points on the frame's levels.
+TEST(FillDepthLevels, AChosenPatchKeepsItsGeometryOnTheLevels) {
+  const PointCloud frame = quantised_wall();
+  const HoleDetectionResult holes = dropout_hole(frame);
+  FillOptions options;
+  options.match_noise = false;
+  HoleChoice choice;
+  choice.hole_id = 0;
+  choice.geometry.adjust.rotate_degrees = 15;  // the best candidate, turned by hand
+  options.choices.push_back(choice);
+  const FillResult fill = fill_holes(frame, holes, options);
+  ASSERT_EQ(fill.holes.size(), 1u);
+  const HoleFillReport& rep = fill.holes[0];
+  ASSERT_EQ(rep.method, FillMethod::Context) << rep.reason;
+  EXPECT_NE(rep.reason.find("the new points lie on its depth levels"), std::string::npos)
+      << rep.reason;
+  ASSERT_GT(fill.added.size(), 300u);
+  // Every new point on one of the input's depths.
+  std::vector<float> levels;
+  for (const Vec3f& p : frame.positions)
+    levels.push_back(p.z());
+  std::sort(levels.begin(), levels.end());
+  std::size_t on_level = 0;
+  for (const Vec3f& p : fill.added.positions) {
+    const auto it = std::lower_bound(levels.begin(), levels.end(), p.z() - 1e-5f * p.z());
+    on_level += it != levels.end() && std::abs(*it - p.z()) <= 1e-5f * p.z();
+  }
+  EXPECT_EQ(on_level, fill.added.size());
 }
 
 TEST(FillDepthLevels, ContinuousDepthsAreLeftAsTheyAre) {

@@ -124,10 +124,10 @@ struct FillOptions {
   /// When that frame's depths are quantised (a sensor's integer depths: few distinct values,
   /// depth_levels) in steps of at least a quarter of the rim spacing at a hole, the steps are
   /// the sensor's, not the surface's: the hole's surface is smoothed by cross-validation (as
-  /// cross_validate_hole_spline), that surface is the fill's geometry (a copy gives the colour
-  /// only: its steps lie at other depths), and the new points' depths are put on the frame's
-  /// levels, after the scan's noise (docs/fill.md, "Session 11: a depth frame's depth levels";
-  /// Kinect frame 0.575 → 0.344 s, 6.2 → 0.5 % uncovered). false: depths kept continuous.
+  /// cross_validate_hole_spline), that surface is the fill's geometry (an automatic copy gives
+  /// the colour only: its steps lie at other depths), and the new points' depths are put on the
+  /// frame's levels, after the scan's noise (docs/fill.md, "Session 11: a depth frame's depth
+  /// levels"; Kinect frame 0.575 → 0.344 s, 6.2 → 0.5 % uncovered). false: depths kept continuous.
   bool depth_levels = true;
   /// The scan's noise continues into the new points (docs/fill.md, "Session 9: the scan's
   /// noise"): where the rim band's roughness (the RMS residual of each band point against a
