@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "fill_internal.h"
 
@@ -15,6 +17,13 @@ namespace {
 // value on average (the Kinect frame: 241 407 points on 508 depths; a frame with continuous
 // depths has about one point per value).
 constexpr std::size_t kMinPointsPerLevel = 16;
+
+/// The levels lo ≤ z < hi around z, or nothing outside their range.
+std::optional<std::pair<float, float>> levels_around(std::span<const float> levels, float z) {
+  const auto hi = std::upper_bound(levels.begin(), levels.end(), z);
+  if (hi == levels.begin() || hi == levels.end()) return std::nullopt;
+  return std::make_pair(*(hi - 1), *hi);
+}
 
 }  // namespace
 
@@ -30,18 +39,15 @@ std::vector<float> depth_levels(std::span<const Vec3f> pts) {
 }
 
 float level_step(std::span<const float> levels, float z) {
-  // The levels lo ≤ z < hi around z.
-  const auto hi = std::upper_bound(levels.begin(), levels.end(), z);
-  if (hi == levels.begin() || hi == levels.end()) return std::numeric_limits<float>::infinity();
-  return *hi - *(hi - 1);
+  const auto around = levels_around(levels, z);
+  return around ? around->second - around->first : std::numeric_limits<float>::infinity();
 }
 
 float snap_to_level(std::span<const float> levels, float z, float max_step) {
-  const auto hi = std::upper_bound(levels.begin(), levels.end(), z);
-  if (hi == levels.begin() || hi == levels.end()) return z;
-  const float lo = *(hi - 1), up = *hi;
+  const auto around = levels_around(levels, z);
   // Levels farther apart are a depth range the frame does not show, not one step.
-  if (up - lo > max_step) return z;
+  if (!around || around->second - around->first > max_step) return z;
+  const auto [lo, up] = *around;
   return z - lo <= up - z ? lo : up;
 }
 

@@ -70,15 +70,19 @@ PointCloud continuous_wall() {
       [](int c, int r) { return !in_dropout(c, r); });
 }
 
+/// The pixel (col, row) of a point of the frame.
+std::pair<int, int> pixel_of(const Vec3f& p) {
+  return {int(std::lround(p.x() / p.z() / kPitch + 0.5f * kWidth)),
+          int(std::lround(p.y() / p.z() / kPitch + 0.5f * kHeight))};
+}
+
 // The dropout as the detector describes it: the frame's points next to an empty pixel.
 HoleDetectionResult dropout_hole(const PointCloud& frame) {
   HoleDetectionResult holes;
   Hole hole;
   hole.id = 0;
   for (Index i = 0; i < frame.size(); ++i) {
-    const Vec3f& p = frame.positions[i];
-    const int c = int(std::lround(p.x() / p.z() / kPitch + 0.5f * kWidth));
-    const int r = int(std::lround(p.y() / p.z() / kPitch + 0.5f * kHeight));
+    const auto [c, r] = pixel_of(frame.positions[i]);
     if (in_dropout(c + 1, r) || in_dropout(c - 1, r) || in_dropout(c, r + 1) ||
         in_dropout(c, r - 1))
       hole.boundary.push_back(i);
@@ -92,11 +96,6 @@ HoleDetectionResult dropout_hole(const PointCloud& frame) {
   holes.holes.push_back(hole);
   holes.spacing = estimate_spacing(KdTree(frame.positions)).median_kth;
   return holes;
-}
-
-std::pair<int, int> pixel_of(const Vec3f& p) {
-  return {int(std::lround(p.x() / p.z() / kPitch + 0.5f * kWidth)),
-          int(std::lround(p.y() / p.z() / kPitch + 0.5f * kHeight))};
 }
 
 struct DepthScore {
