@@ -189,6 +189,9 @@ Handler add_fill_command(CLI::App& app, Session& session) {
       ->check(CLI::Range(0.0f, 100.0f));
   sub->add_flag("--rim-spline-gcv", o.cross_validate_hole_spline,
                 "Smooth the hole's surface by cross-validation (automatic on quantised frames)");
+  sub->add_flag("!--height-spline", o.implicit_surface,
+                "The hole's surface from the rim band's heights alone, not bent onto the rim's "
+                "implicit surface");
   sub->add_flag("!--continuous-depth", o.depth_levels,
                 "On a depth frame with quantised depths: keep the copy's geometry and continuous "
                 "depths, not the frame's depth levels");

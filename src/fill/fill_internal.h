@@ -130,6 +130,14 @@ inline constexpr float kSlopePointClearance = 0.5f;
 ThinPlateSpline fit_rim_spline(std::span<const Vec3f> local, std::span<const Vec3f> normals,
                                std::size_t max_points, float scale, float slope_step);
 
+/// Bends `h.spline` (the hole's T_hole) onto the zero set of the rim band's implicit surface
+/// (RimImplicit over h.band's points and normals): the spline's height at up to a few hundred of
+/// h.samples is moved along the plane's normal to the implicit's nearest zero, and a thin-plate
+/// correction through those moves and zero at the rim is added to it; h.slope_spline is
+/// dropped (the implicit has the band's normals). No change when the implicit cannot be fitted
+/// or has no zero near the samples (docs/fill.md, "Session 12: the rim as an implicit surface").
+void follow_rim_implicit(const FillPreparation::Impl& s, HoleSetup& h);
+
 /// Builds `out` (not movable: band_tree points into band_pos). `ranking` may be null (smooth).
 void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const CandidateRanking* ranking,
                 const FillOptions& options, HoleSetup& out);

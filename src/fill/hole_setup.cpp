@@ -248,6 +248,7 @@ void setup_hole(const FillPreparation::Impl& s, const Hole& hole, const Candidat
   for (const Eigen::Vector2f& p :
        hex_samples(*h.outline, h.sample_spacing, 0.25f * h.sample_spacing))
     if (p.norm() < h.r_max) h.samples.push_back(p);
+  if (options.implicit_surface) follow_rim_implicit(s, h);
 }
 
 }  // namespace scanmend::fill_detail

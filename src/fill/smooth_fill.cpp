@@ -58,6 +58,20 @@ ThinPlateSpline::ThinPlateSpline(std::span<const Vec3f> local, float scale, doub
   plane_only_ = true;
 }
 
+bool ThinPlateSpline::add(const ThinPlateSpline& other) {
+  if (other.empty()) return true;
+  if (empty()) return *this = other, true;
+  if (other.scale_ != scale_) return false;
+  const Eigen::Index n = weights_.size(), m = other.weights_.size();
+  Eigen::VectorXd w(n + m);
+  w << weights_, other.weights_;
+  weights_ = std::move(w);
+  centers_.insert(centers_.end(), other.centers_.begin(), other.centers_.end());
+  affine_ += other.affine_;
+  plane_only_ = centers_.empty();
+  return true;
+}
+
 float ThinPlateSpline::height(float x, float y) const {
   const Eigen::Vector2d q(x / scale_, y / scale_);
   double h = affine_(0) + affine_(1) * q.x() + affine_(2) * q.y();

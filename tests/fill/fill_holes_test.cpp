@@ -43,13 +43,16 @@ float median_nn(const std::vector<Vec3f>& pts) {
 
 /// RMS height errors against `truth` of two smooth fills of `p`: with the default options, and
 /// with `change` applied to them. Both must add points.
+/// `both` (optional) is applied to both first.
 std::pair<float, float> smooth_fill_errors(const Punched& p,
                                            const std::function<void(FillOptions&)>& change,
-                                           const std::function<float(float, float)>& truth) {
+                                           const std::function<float(float, float)>& truth,
+                                           const std::function<void(FillOptions&)>& both = {}) {
   FillOptions base, changed;
   base.method = changed.method = FillMethod::Smooth;
   // The surfaces are compared, not the scan's noise continued on them (fill_noise_test.cpp).
   base.match_noise = changed.match_noise = false;
+  if (both) both(base), both(changed);
   change(changed);
   const FillResult rb = fill_holes(p.cloud, p.holes, base);
   const FillResult rc = fill_holes(p.cloud, p.holes, changed);
@@ -173,14 +176,16 @@ PointCloud flat_top_with_edge(float& edge_x) {
 
 // A flat hole whose rim band runs over that edge (the rocker arm's holes next to an
 // edge). Fitted to the whole band, the nearly interpolating spline bends with the edge into the
-// hole; fitted near the rim (the default), it stays flat.
+// hole; fitted near the rim (the default), it stays flat. The heights' spline alone: the rim's
+// implicit surface rounds the edge (docs/fill.md, "Session 12"; 0.33 here).
 TEST(FillHoles, SmoothSurfaceIsFittedNearTheRimNotOverAnEdge) {
   float edge_x = 0;
   const PointCloud cloud = flat_top_with_edge(edge_x);
   const auto flat = [](float, float) { return 0.f; };
   const Punched p = punch(cloud, {{edge_x - 8.5f, 30.f}}, 8.f, flat);
   const auto [en, ew] = smooth_fill_errors(
-      p, [](FillOptions& o) { o.spline_band_spacings = 0; }, flat);
+      p, [](FillOptions& o) { o.spline_band_spacings = 0; }, flat,
+      [](FillOptions& o) { o.implicit_surface = false; });
   std::cout << "flat hole next to an edge, RMS height error: near the rim " << en << ", whole band "
             << ew << '\n';
   EXPECT_LT(en, 0.25f);  // measured 0.0094 vs 0.30

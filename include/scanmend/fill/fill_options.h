@@ -96,6 +96,12 @@ struct FillOptions {
   /// quantised frame it follows the surface instead of the steps (Kinect, smooth fill, 0.497 →
   /// 0.352 s; docs/fill.md "Session 6: smoothing the rim spline for depth cameras").
   bool cross_validate_hole_spline = false;
+  /// The hole's smooth surface (the smooth fill's, and T_hole of a copy) follows the zero set of
+  /// the rim band's implicit surface (RimImplicit: a 3-D spline through the band's points and
+  /// normals) rather than only the thin-plate extrapolation of the band's heights over its
+  /// plane (docs/fill.md, "Session 12: the rim as an implicit surface"). false: the heights'
+  /// spline alone.
+  bool implicit_surface = true;
   /// The copy's thin-plate surface (GeometryWarp::ThinPlate) is smoothed by the λ of least
   /// generalized cross-validation score, so the noise of the copied band does not enter the
   /// displacement T_hole − T_copy; false: nearly interpolating, like the hole's (docs/fill.md).

@@ -27,6 +27,9 @@ class ThinPlateSpline {
   /// ∂h/∂x, ∂h/∂y at (x, y).
   Eigen::Vector2f gradient(float x, float y) const;
   bool empty() const { return centers_.empty() && !plane_only_; }
+  /// Adds `other` (fitted at the same scale): the sum of two thin-plate splines is one, over
+  /// both sets of centres. A spline of another scale is not added (returns false).
+  bool add(const ThinPlateSpline& other);
 
  private:
   std::vector<Eigen::Vector2d> centers_;
