@@ -88,7 +88,7 @@ struct FillOptions {
   /// nearest input point's colour over this many spacings from the input (weight 1 − d / reach):
   /// the harmonic solve blurs a textured rim's pattern within a spacing of the seam (docs/fill.md,
   /// "Session 11: the rim's texture continues"). 0: off.
-  float rim_texture_spacings = 4.0f;
+  float rim_texture_spacings = 6.0f;
   /// The hole's own thin-plate surface (the smooth fill's, and T_hole of a copy; not the slope
   /// spline of rim_slope_spacings) is smoothed by the λ of least generalized cross-validation
   /// score instead of nearly interpolating the rim band. Off by default: on the punched meshes
