@@ -51,7 +51,8 @@ void thin_evenly(std::span<const Vec3f> pos, std::span<const Vec3f> nrm, std::si
   // A band is a surface: its cells number about its area over a cell's square.
   float cell = std::max(box.diagonal().maxCoeff(), 1e-20f) / std::sqrt(float(budget));
   std::map<std::array<int, 3>, std::vector<Index>> cells;
-  for (int round = 0; round < 4; ++round) {
+  // Two rounds on a surface; a cloud that fills a volume (or lies along a curve) takes more.
+  for (int round = 0; round < 16; ++round) {
     cells.clear();
     for (std::size_t i = 0; i < pos.size(); ++i) {
       const Vec3f g = (pos[i] - box.min()) / cell;
@@ -60,6 +61,7 @@ void thin_evenly(std::span<const Vec3f> pos, std::span<const Vec3f> nrm, std::si
     if (cells.size() <= budget) break;
     cell *= std::sqrt(float(cells.size()) / float(budget)) * 1.05f;
   }
+  if (cells.size() > 2 * budget) return;  // not thinned: no implicit rather than a huge system
   for (const auto& [key, members] : cells) {
     Vec3f mean = Vec3f::Zero(), normal = Vec3f::Zero();
     for (Index i : members)
