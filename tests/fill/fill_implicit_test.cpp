@@ -10,6 +10,10 @@
 #include "scanmend/fill/fill_holes.h"
 #include "scanmend/fill/rim_implicit.h"
 #include "scanmend/fill/smooth_fill.h"
+#include "scanmend/io/ply.h"
+#include "scanmend/spatial/kd_tree.h"
+#include "scanmend/spatial/spacing.h"
+#include "support/data_path.h"
 #include "support/fixtures.h"
 
 namespace scanmend {
@@ -157,6 +161,38 @@ TEST(FillImplicit, AFlatBandKeepsTheHeightSpline) {
   ASSERT_GT(a.added.size(), 100u);
   ASSERT_EQ(a.added.size(), b.added.size());
   EXPECT_EQ(a.added.positions, b.added.positions);
+}
+
+// The rocker arm's vertices (no normals, as the benchmark reads them) with the benchmark's
+// clean hole 3 punched out: a dome over a fillet, where the heights' spline sags below the
+// surface. Error: each new point's distance to the nearest removed vertex, in spacings.
+TEST(FillImplicitRealData, RockerArmHoleLiesNearerTheRemovedSurface) {
+  SCANMEND_REQUIRE_DATA(path, "rocker_arm.ply");
+  PointCloud cloud = read_ply(path).cloud;
+  cloud.normals.clear();
+  const Vec3f center(0.149694f, 0.117002f, -0.075325f);
+  const float radius = 0.0763312f;
+  const float s = estimate_spacing(KdTree(cloud.positions)).median_kth;
+  const PointCloud removed = test::punch_ball_hole(cloud, center, radius);
+  ASSERT_GT(removed.size(), 100u);
+  const KdTree truth(removed.positions);
+  HoleDetectionResult holes;
+  holes.holes.push_back(test::ball_hole(cloud, 0, center, radius, 1.5f * s));
+  double err[2] = {0, 0};
+  for (const bool implicit : {false, true}) {
+    FillOptions o;
+    o.method = FillMethod::Smooth;
+    o.implicit_surface = implicit;
+    const FillResult r = fill_holes(cloud, holes, o);
+    ASSERT_GT(r.added.size(), 100u);
+    double sum = 0;
+    for (const Vec3f& p : r.added.positions)
+      sum += std::sqrt(truth.nearest(p).sq_distance);
+    err[implicit] = sum / double(r.added.size()) / s;
+  }
+  std::cout << "rocker arm, hole 3 of the benchmark: mean distance to the removed vertices / s: "
+            << "heights " << err[0] << ", implicit " << err[1] << '\n';
+  EXPECT_LT(err[1], 0.8 * err[0]);
 }
 
 }  // namespace

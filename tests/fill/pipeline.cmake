@@ -17,4 +17,4 @@ scanmend_add_test(fill_edge_test SOURCES fill/fill_edge_test.cpp
 scanmend_add_test(fill_depth_levels_test SOURCES fill/fill_depth_levels_test.cpp
   DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_implicit_test SOURCES fill/fill_implicit_test.cpp
-  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
+  DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)
