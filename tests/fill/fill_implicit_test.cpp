@@ -1,6 +1,7 @@
 // The rim band as an implicit surface (RimImplicit) and the hole's smooth surface bent onto it
 // (FillOptions::implicit_surface; docs/fill.md, "Session 12: the rim as an implicit surface").
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -113,16 +114,11 @@ TEST(ThinPlateSplineSum, IsTheSumOfTheHeightsAndGradients) {
   EXPECT_FALSE(other_scale.add(ThinPlateSpline(b, 7.f)));
 }
 
-/// Mean radial error (over the sphere's spacing) of the smooth fill of a unit sphere's cap hole
-/// of `radius`, with estimated normals, with and without the implicit surface.
-std::pair<double, double> sphere_cap_errors(float radius) {
-  PointCloud cloud = test::sample_sphere(6000, 1.f);
-  cloud.normals.clear();
-  const Vec3f pole(0, 0, 1);
-  test::punch_ball_hole(cloud, pole, radius);
-  HoleDetectionResult holes;
-  holes.holes.push_back(test::ball_hole(cloud, 0, pole, radius, 0.05f));
-  const float spacing = std::sqrt(4 * std::numbers::pi_v<float> / 6000);
+/// The mean of `error` over the new points of a smooth fill of `holes`, without and with the
+/// implicit surface.
+std::pair<double, double> smooth_fill_errors(const PointCloud& cloud,
+                                             const HoleDetectionResult& holes,
+                                             const std::function<double(const Vec3f&)>& error) {
   double err[2] = {0, 0};
   for (const bool implicit : {false, true}) {
     FillOptions o;
@@ -132,10 +128,24 @@ std::pair<double, double> sphere_cap_errors(float radius) {
     EXPECT_GT(r.added.size(), 100u);
     double sum = 0;
     for (const Vec3f& p : r.added.positions)
-      sum += std::abs(p.norm() - 1.f);
-    err[implicit] = sum / double(std::max<std::size_t>(r.added.size(), 1)) / spacing;
+      sum += error(p);
+    err[implicit] = sum / double(std::max<std::size_t>(r.added.size(), 1));
   }
   return {err[0], err[1]};
+}
+
+/// Mean radial error (over the sphere's spacing) of the smooth fill of a unit sphere's cap hole
+/// of `radius`, with estimated normals, without and with the implicit surface.
+std::pair<double, double> sphere_cap_errors(float radius) {
+  PointCloud cloud = test::sample_sphere(6000, 1.f);
+  cloud.normals.clear();
+  const Vec3f pole(0, 0, 1);
+  test::punch_ball_hole(cloud, pole, radius);
+  HoleDetectionResult holes;
+  holes.holes.push_back(test::ball_hole(cloud, 0, pole, radius, 0.05f));
+  const float spacing = std::sqrt(4 * std::numbers::pi_v<float> / 6000);
+  return smooth_fill_errors(cloud, holes,
+                            [&](const Vec3f& p) { return std::abs(p.norm() - 1.f) / spacing; });
 }
 
 // A wide cap: the band's heights alone put the middle off the sphere; bent onto the rim's
@@ -178,21 +188,11 @@ TEST(FillImplicitRealData, RockerArmHoleLiesNearerTheRemovedSurface) {
   const KdTree truth(removed.positions);
   HoleDetectionResult holes;
   holes.holes.push_back(test::ball_hole(cloud, 0, center, radius, 1.5f * s));
-  double err[2] = {0, 0};
-  for (const bool implicit : {false, true}) {
-    FillOptions o;
-    o.method = FillMethod::Smooth;
-    o.implicit_surface = implicit;
-    const FillResult r = fill_holes(cloud, holes, o);
-    ASSERT_GT(r.added.size(), 100u);
-    double sum = 0;
-    for (const Vec3f& p : r.added.positions)
-      sum += std::sqrt(truth.nearest(p).sq_distance);
-    err[implicit] = sum / double(r.added.size()) / s;
-  }
+  const auto [heights, implicit] = smooth_fill_errors(
+      cloud, holes, [&](const Vec3f& p) { return std::sqrt(truth.nearest(p).sq_distance) / s; });
   std::cout << "rocker arm, hole 3 of the benchmark: mean distance to the removed vertices / s: "
-            << "heights " << err[0] << ", implicit " << err[1] << '\n';
-  EXPECT_LT(err[1], 0.8 * err[0]);
+            << "heights " << heights << ", implicit " << implicit << '\n';
+  EXPECT_LT(implicit, 0.8 * heights);
 }
 
 }  // namespace
