@@ -24,8 +24,10 @@ RimImplicit::RimImplicit(std::span<const Vec3f> points, std::span<const Vec3f> n
       value.push_back(sign * eps);
     }
   }
-  // [K P; Pᵀ 0] [w; a] = [f; 0] with K_ij = |c_i − c_j|³: the interpolant of least
-  // ∫ |∇² ∇ f|²-type energy in 3-D (the polyharmonic spline of order 2), fitted exactly.
+  // [K P; Pᵀ 0] [w; a] = [f; 0] with K_ij = |c_i − c_j|³, the triharmonic kernel in 3-D: the
+  // interpolant of least ∫ ‖D³f‖² (Carr et al. use |x|, the biharmonic one; the cubic's zero
+  // set bends more smoothly between the band's points). `smoothing` on the diagonal relaxes
+  // the fit (the spline of least ∫ ‖D³f‖² + residual² / smoothing).
   const Eigen::Index m = Eigen::Index(c.size());
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m + 4, m + 4);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(m + 4);
