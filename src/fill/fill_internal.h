@@ -3,6 +3,7 @@
 // hole's fill (hole_setup.cpp, place_patch.cpp, copy_fill.cpp), used by fill_holes.cpp and
 // patch_preview.cpp.
 
+#include <algorithm>
 #include <limits>
 #include <map>
 #include <memory>
@@ -113,6 +114,11 @@ struct HoleSetup {
 /// when `cross_validated` (gcv_lambda).
 ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale,
                            bool cross_validated);
+
+/// The stride that takes at most about `budget` (≥ 1) of `size` items, evenly.
+inline std::size_t subsample_stride(std::size_t size, std::size_t budget) {
+  return size / std::max<std::size_t>(budget, 1) + 1;
+}
 
 /// Band normals closer than this to edge-on to the plane (normal · w below it) give no slope
 /// point: the tangent-plane height of a near-vertical normal is unbounded.

@@ -68,7 +68,7 @@ std::vector<Index> sheet_component(const FillPreparation::Impl& s, std::span<con
 ThinPlateSpline fit_spline(std::span<const Vec3f> local, std::size_t max_points, float scale,
                            bool cross_validated) {
   std::vector<Vec3f> pts;
-  const std::size_t stride = local.size() / std::max<std::size_t>(max_points, 1) + 1;
+  const std::size_t stride = subsample_stride(local.size(), max_points);
   for (std::size_t i = 0; i < local.size(); i += stride)
     pts.push_back(local[i]);
   return ThinPlateSpline(
@@ -81,8 +81,7 @@ ThinPlateSpline fit_rim_spline(std::span<const Vec3f> local, std::span<const Vec
     return fit_spline(local, max_points, scale, false);
   // Half the budget for the band points, half for their slope points: the system stays as
   // large as the plain fit's (max_points), so the fill costs what it did.
-  const std::size_t budget = std::max<std::size_t>(max_points / 2, 1);
-  const std::size_t stride = local.size() / budget + 1;
+  const std::size_t stride = subsample_stride(local.size(), max_points / 2);
   // A slope point only where there are no heights: one landing on the band adds nothing there
   // but a conflict, and across a crease (a point of the far face, whose tangent plane cuts
   // through the near one) a wrong height (FillHoles.SmoothSurfaceIsFittedNearTheRimNotOverAnEdge).

@@ -35,10 +35,6 @@ constexpr double kNoisySmoothing = 1e-2;
 // The correction spline's smoothing, as the hole's own spline's (nearly interpolating).
 constexpr double kCorrectionLambda = 1e-4;
 
-std::size_t stride_for(std::size_t size, std::size_t budget) {
-  return size / budget + 1;
-}
-
 /// At most about `budget` of the points, one per cell of a grid whose cell size is chosen for
 /// that count: the point nearest its cell's mean, with the cell's mean normal. Even coverage of
 /// the band (a stride subsample of a scan clusters along its scan lines), and each normal
@@ -83,7 +79,7 @@ double rim_roughness(const FillPreparation::Impl& s, const HoleSetup& h, float r
   for (const Vec3f& p : h.band_pos)
     if (h.rim_tree->nearest(p).sq_distance <= reach * reach) near.push_back(p);
   std::vector<Vec3f> queries;
-  for (std::size_t i = 0; i < near.size(); i += stride_for(near.size(), kRoughnessQueries))
+  for (std::size_t i = 0; i < near.size(); i += subsample_stride(near.size(), kRoughnessQueries))
     queries.push_back(near[i]);
   return quadric_roughness(s.cloud.positions, *s.tree, queries);
 }
@@ -105,7 +101,7 @@ void follow_rim_implicit(const FillPreparation::Impl& s, HoleSetup& h) {
   // where there is none within the hole's radius (a fold the line crosses the other way, or
   // not at all) the correction interpolates its neighbours'.
   std::vector<Vec3f> moves;
-  const std::size_t sample_stride = stride_for(h.samples.size(), kInteriorHeights);
+  const std::size_t sample_stride = subsample_stride(h.samples.size(), kInteriorHeights);
   for (std::size_t k = 0; k < h.samples.size(); k += sample_stride) {
     const float x = h.samples[k].x(), y = h.samples[k].y();
     const Vec3f on_spline = h.frame.to_world(Vec3f(x, y, h.spline.height(x, y)));
@@ -113,7 +109,7 @@ void follow_rim_implicit(const FillPreparation::Impl& s, HoleSetup& h) {
     if (f.root_along(on_spline, h.frame.w, h.r_max, 0.5f * unit, t)) moves.emplace_back(x, y, t);
   }
   if (moves.size() < 3) return;
-  const std::size_t rim_stride = stride_for(h.rim_pos.size(), kRimZeros);
+  const std::size_t rim_stride = subsample_stride(h.rim_pos.size(), kRimZeros);
   for (std::size_t i = 0; i < h.rim_pos.size(); i += rim_stride) {
     const Vec3f l = h.frame.to_local(h.rim_pos[i]);
     moves.emplace_back(l.x(), l.y(), 0.f);
