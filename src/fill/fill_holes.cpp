@@ -31,7 +31,8 @@ bool same_candidate(const Candidate& a, const Candidate& b) {
 /// candidate itself (or there is none), the copied points keep their own colours.
 std::vector<Vec3f> copy_colors(const FillPreparation::Impl& s, const HoleSetup& h,
                                const CandidateRanking& ranking, const PlacedPatch& geometry,
-                               const PatchChoice* choice, HoleFillReport& rep) {
+                               const PatchChoice* choice, const FillOptions& options,
+                               HoleFillReport& rep) {
   const PointCloud& cloud = s.cloud;
   std::vector<Vec3f> out(geometry.source.size());
   for (std::size_t i = 0; i < out.size(); ++i)
@@ -48,7 +49,7 @@ std::vector<Vec3f> copy_colors(const FillPreparation::Impl& s, const HoleSetup& 
     rep.color = rep.geometry;
     return out;
   }
-  const PlacedPatch c = place_color(s, h, ranking, by_hand ? *choice : automatic);
+  const PlacedPatch c = place_color(s, h, ranking, by_hand ? *choice : automatic, options);
   rep.color = c.report;
   if (c.source.empty()) return out;
   std::vector<Vec3f> cpos(c.source.size()), src_pos(geometry.source.size());
@@ -171,7 +172,7 @@ bool copy_context(const FillPreparation::Impl& s, const HoleSetup& h,
     for (Index i : geometry.source)
       colors.push_back(s.cloud.colors[i]);
   } else if (colored) {
-    colors = copy_colors(s, h, ranking, geometry, color_choice, rep);
+    colors = copy_colors(s, h, ranking, geometry, color_choice, options, rep);
   }
   if (!copy_fill(s, h, geometry, colors, options, rep, values)) {
     rep.geometry.used = false;

@@ -168,7 +168,8 @@ PlacedPatch place_geometry(const FillPreparation::Impl& s, const HoleSetup& h,
 
 /// The colour source likewise, refined by coloured ICP (Eq. 12).
 PlacedPatch place_color(const FillPreparation::Impl& s, const HoleSetup& h,
-                        const CandidateRanking& ranking, const PatchChoice& choice);
+                        const CandidateRanking& ranking, const PatchChoice& choice,
+                        const FillOptions& options);
 
 /// One sample's interpolated surface: height, normal (frame coordinates) and colour.
 struct SampleValue {

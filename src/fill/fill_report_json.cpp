@@ -24,10 +24,8 @@ nlohmann::json patch_to_json(const ChosenPatch& p, const PointCloud& cloud) {
   for (int r = 0; r < 4; ++r)
     t.push_back({p.transform(r, 0), p.transform(r, 1), p.transform(r, 2), p.transform(r, 3)});
   j["transform"] = t;
-  j["icp"] = {{"fitness", p.fitness},
-              {"rmse", p.rmse},
-              {"color_rmse", p.color_rmse},
-              {"iterations", p.iterations}};
+  j["icp"] = {{"fitness", p.fitness},       {"rmse", p.rmse},   {"color_rmse", p.color_rmse},
+              {"iterations", p.iterations}, {"shift", p.shift}, {"refined", p.refined}};
   return j;
 }
 

@@ -107,14 +107,34 @@ void check_patch_choice(const PatchChoice& choice, const std::vector<Candidate>&
 
 namespace {
 
-// Records a registration in the report and keeps its transform, unless it failed (little
-// overlap): then the initial alignment stays.
-void keep_refinement(const RegistrationResult& reg, PlacedPatch& p) {
-  p.report.fitness = reg.fitness;
-  p.report.rmse = reg.inlier_rmse;
-  p.report.color_rmse = reg.color_rmse;
-  p.report.iterations = reg.iterations;
-  if (reg.fitness >= 0.3 && std::isfinite(reg.inlier_rmse)) p.transform = reg.transformation;
+Vec3f centroid(std::span<const Vec3f> pts) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Vec3f& q : pts)
+    sum += q.cast<double>();
+  return pts.empty() ? Vec3f::Zero() : Vec3f((sum / double(pts.size())).cast<float>());
+}
+
+// Keeps the refinement of the copy's placement when it held: enough overlap, and the copy
+// stayed near where the selector put it (FillOptions::max_icp_shift). Otherwise the placement
+// it started from stays, and `at_start` — the same registration run for no iteration — says
+// how that one meets the rim, so that the report and the band-fitness gate describe the
+// placement that is used.
+template <class Register>
+void refine_placement(const RegistrationResult& reg, const Register& at_start,
+                      std::span<const Vec3f> source, float radius, float max_shift,
+                      PlacedPatch& p) {
+  const Vec3f c = centroid(source);
+  const Vec3f from = (p.transform * c.homogeneous()).head<3>();
+  const Vec3f to = (reg.transformation * c.homogeneous()).head<3>();
+  p.report.shift = (to - from).norm() / std::max(radius, 1e-30f);
+  p.report.refined =
+      reg.fitness >= 0.3 && std::isfinite(reg.inlier_rmse) && p.report.shift <= max_shift;
+  const RegistrationResult kept = p.report.refined ? reg : at_start();
+  p.report.fitness = kept.fitness;
+  p.report.rmse = kept.inlier_rmse;
+  p.report.color_rmse = kept.color_rmse;
+  p.report.iterations = kept.iterations;
+  if (p.report.refined) p.transform = reg.transformation;
 }
 
 }  // namespace
@@ -135,14 +155,22 @@ PlacedPatch place_geometry(const FillPreparation::Impl& s, const HoleSetup& h,
   if (!std::isfinite(io.max_correspondence_distance))
     io.max_correspondence_distance = std::max(2 * s.spacing, 0.25f * h.r_max);
   if (icp_src.size() >= 6) {
-    keep_refinement(icp(icp_src, *h.band_tree, p.transform, io, h.band_nrm), p);
+    const auto run = [&](int iterations) {
+      IcpOptions o = io;
+      o.convergence.max_iterations = iterations;
+      return icp(icp_src, *h.band_tree, p.transform, o, h.band_nrm);
+    };
+    refine_placement(
+        run(io.convergence.max_iterations), [&] { return run(0); }, src_pos, h.r_max,
+        options.max_icp_shift, p);
   }
   apply_adjustment(h, choice.adjust, p);
   return p;
 }
 
 PlacedPatch place_color(const FillPreparation::Impl& s, const HoleSetup& h,
-                        const CandidateRanking& ranking, const PatchChoice& choice) {
+                        const CandidateRanking& ranking, const PatchChoice& choice,
+                        const FillOptions& options) {
   PlacedPatch p = initial_placement(s, h, ranking.color, choice);
   std::vector<Vec3f> cpos(p.source.size()), ccol(p.source.size());
   for (std::size_t i = 0; i < p.source.size(); ++i) {
@@ -157,7 +185,14 @@ PlacedPatch place_color(const FillPreparation::Impl& s, const HoleSetup& h,
     ColoredIcpOptions co;
     co.max_correspondence_distance = std::max(4 * s.spacing, 0.5f * h.r_max);
     co.trim_fraction = 0.9f;
-    keep_refinement(colored_icp(bs, bc, h.band_pos, h.band_col, p.transform, co), p);
+    const auto run = [&](int iterations) {
+      ColoredIcpOptions o = co;
+      o.convergence.max_iterations = iterations;
+      return colored_icp(bs, bc, h.band_pos, h.band_col, p.transform, o);
+    };
+    refine_placement(
+        run(co.convergence.max_iterations), [&] { return run(0); }, cpos, h.r_max,
+        options.max_icp_shift, p);
   }
   apply_adjustment(h, choice.adjust, p);
   return p;

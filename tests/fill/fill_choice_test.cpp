@@ -34,6 +34,25 @@ class FillChoice : public ::testing::Test {
   static const test::Punched& scene() { return *scene_; }
   static LocalFrame hole_frame() { return rank_hole_candidates(prep(), 0).hole_frame; }
 
+  // The source drawn by hand: a closed curve of radius 9 around (26, 27), one lattice period
+  // (20, 20) away from the hole at (46, 47): inside it lies the same relief as around the hole.
+  static HoleChoice drawn_region() {
+    const PointCloud& cloud = scene().cloud;
+    const KdTree tree(cloud.positions);
+    const KnnGraph graph = build_knn_graph(tree, 16);
+    std::vector<Vec3f> curve;
+    for (int k = 0; k < 72; ++k) {
+      const float t = float(k) * 2 * 3.14159265f / 72, x = 26 + 9 * std::cos(t),
+                  y = 27 + 9 * std::sin(t);
+      curve.emplace_back(x, y, relief(x, y));
+    }
+    CurveSelectOptions so;
+    so.seed = Vec3f(26.f, 27.f, relief(26.f, 27.f));
+    HoleChoice c;
+    c.geometry.source_region = select_by_curve(cloud.positions, graph, curve, so).inside;
+    return c;
+  }
+
   static HoleChoice adjusted(bool mirror, float degrees, const Vec3f& t = Vec3f::Zero()) {
     HoleChoice c;
     c.geometry.adjust.mirror = mirror;
@@ -128,6 +147,37 @@ TEST_F(FillChoice, SecondRankCopiesTheSecondCandidate) {
   EXPECT_EQ(raw.patch.size(), raw.source_indices.size());
 }
 
+// ICP refines the selector's placement; a refinement that moves the copy farther than
+// FillOptions::max_icp_shift is dropped for the placement it started from, and the report then
+// describes that placement (docs/fill.md "Session 13: ICP that slides away").
+TEST_F(FillChoice, IcpThatShiftsTooFarKeepsTheSelectorsPlacement) {
+  // A drawn region is placed by its centroid and principal frame: ICP has to move it.
+  FillOptions opt;
+  opt.choices = {drawn_region()};
+  const FillResult refined = fill_holes(prep(), opt);
+  const ChosenPatch& g = refined.holes[0].geometry;
+  ASSERT_TRUE(g.used);
+  EXPECT_TRUE(g.refined);
+  EXPECT_GT(g.iterations, 1);
+  EXPECT_GT(g.shift, 0.01);
+  EXPECT_LT(g.shift, 0.5);  // the same relief: ICP trims the placement, it does not relocate it
+
+  FillOptions strict = opt;
+  strict.max_icp_shift = 0;  // any move is too far
+  FillOptions no_icp = opt;
+  no_icp.icp.convergence.max_iterations = 0;
+  const FillResult kept = fill_holes(prep(), strict);
+  const FillResult raw = fill_holes(prep(), no_icp);
+  const ChosenPatch& k = kept.holes[0].geometry;
+  EXPECT_FALSE(k.refined);
+  EXPECT_EQ(k.iterations, 0);
+  EXPECT_DOUBLE_EQ(k.shift, g.shift);
+  EXPECT_TRUE(k.transform.isApprox(raw.holes[0].geometry.transform, 0.f));
+  EXPECT_DOUBLE_EQ(k.fitness, raw.holes[0].geometry.fitness);
+  EXPECT_EQ(kept.added.positions, raw.added.positions);
+  EXPECT_FALSE(k.transform.isApprox(g.transform, 1e-4f));
+}
+
 TEST_F(FillChoice, MirrorReflectsThePreviewAcrossTheFramesUWPlane) {
   const PatchPreview base = preview_patch(prep(), HoleChoice{});
   const PatchPreview m = preview_patch(prep(), adjusted(true, 0.f));
@@ -173,29 +223,15 @@ TEST_F(FillChoice, AdjustmentChangesTheFill) {
 }
 
 TEST_F(FillChoice, HandDrawnRegionAroundTheSameReliefReproducesIt) {
-  // A closed curve of radius 9 around (26, 27), one lattice period (20, 20) away from the hole
-  // at (46, 47): inside it lies the same relief as around the hole.
-  const PointCloud& cloud = scene().cloud;
-  const KdTree tree(cloud.positions);
-  const KnnGraph graph = build_knn_graph(tree, 16);
-  std::vector<Vec3f> curve;
-  for (int k = 0; k < 72; ++k) {
-    const float t = float(k) * 2 * 3.14159265f / 72, x = 26 + 9 * std::cos(t),
-                y = 27 + 9 * std::sin(t);
-    curve.emplace_back(x, y, relief(x, y));
-  }
-  CurveSelectOptions so;
-  so.seed = Vec3f(26.f, 27.f, relief(26.f, 27.f));
-  const CurveSelection sel = select_by_curve(cloud.positions, graph, curve, so);
-  ASSERT_GT(sel.inside.size(), 200u);
-  HoleChoice c;
-  c.geometry.source_region = sel.inside;
+  const HoleChoice c = drawn_region();
+  const std::vector<Index>& region = c.geometry.source_region;
+  ASSERT_GT(region.size(), 200u);
   FillOptions opt;
   opt.choices = {c};
   const FillResult r = fill_holes(prep(), opt);
   ASSERT_EQ(r.holes[0].method, FillMethod::Context) << r.holes[0].reason;
   EXPECT_EQ(r.holes[0].geometry.rank, -1);
-  EXPECT_EQ(r.holes[0].geometry.region_points, sel.inside.size());
+  EXPECT_EQ(r.holes[0].geometry.region_points, region.size());
   FillOptions smooth;
   smooth.method = FillMethod::Smooth;
   const float e_region = test::rms_height_error(r.added, relief);
@@ -206,7 +242,7 @@ TEST_F(FillChoice, HandDrawnRegionAroundTheSameReliefReproducesIt) {
   EXPECT_LT(e_region, 0.3f * e_smooth);
   // The preview of the same choice is the region itself, placed on the hole.
   const PatchPreview pv = preview_patch(prep(), c);
-  EXPECT_EQ(pv.source_indices, sel.inside);
+  EXPECT_EQ(pv.source_indices, region);
   EXPECT_TRUE(pv.transform.isApprox(r.holes[0].geometry.transform, 0.f));
 }
 

@@ -48,6 +48,12 @@ struct FillOptions {
   /// does not meet the hole's surroundings and the hole is filled smoothly (docs/fill.md
   /// "Session 7: copies that do not meet their rim"). A copy the user chose is kept. 0: off.
   float min_band_fitness = 0.5f;
+  /// ICP refines the selector's placement of a copy; it does not relocate it. A refinement that
+  /// moves the copied points' centroid by more than this many hole radii has slid along the
+  /// surface to another match (a groove, a cylinder: point-to-plane ICP is free along them) and
+  /// is dropped: the placement it started from is kept (docs/fill.md "Session 13: ICP that
+  /// slides away").
+  float max_icp_shift = 1.0f;
   /// Width of the rim band (ICP and Dirichlet band) in spacings; at least band_radius_fraction ×
   /// hole radius, and never beyond the candidate's context disc.
   float band_spacings = 3.0f;
