@@ -1,14 +1,10 @@
 // The hole's smooth surface bent onto the rim band's implicit surface (docs/fill.md, "Session
 // 12: the rim as an implicit surface").
 #include <algorithm>
-#include <array>
-#include <cmath>
-#include <map>
-
-#include <Eigen/Geometry>
 
 #include "fill_internal.h"
 #include "scanmend/fill/rim_implicit.h"
+#include "scanmend/spatial/thin_evenly.h"
 
 namespace scanmend::fill_detail {
 namespace {
@@ -35,43 +31,6 @@ constexpr double kNoisySmoothing = 1e-2;
 // The correction spline's smoothing, as the hole's own spline's (nearly interpolating).
 constexpr double kCorrectionLambda = 1e-4;
 
-/// At most about `budget` of the points, one per cell of a grid whose cell size is chosen for
-/// that count: the point nearest its cell's mean, with the cell's mean normal. Even coverage of
-/// the band (a stride subsample of a scan clusters along its scan lines), and each normal
-/// averaged over its cell. Cells in key order: deterministic.
-void thin_evenly(std::span<const Vec3f> pos, std::span<const Vec3f> nrm, std::size_t budget,
-                 std::vector<Vec3f>& out_pos, std::vector<Vec3f>& out_nrm) {
-  Eigen::AlignedBox3f box;
-  for (const Vec3f& p : pos)
-    box.extend(p);
-  // A band is a surface: its cells number about its area over a cell's square.
-  float cell = std::max(box.diagonal().maxCoeff(), 1e-20f) / std::sqrt(float(budget));
-  std::map<std::array<int, 3>, std::vector<Index>> cells;
-  // Two rounds on a surface; a cloud that fills a volume (or lies along a curve) takes more.
-  for (int round = 0; round < 16; ++round) {
-    cells.clear();
-    for (std::size_t i = 0; i < pos.size(); ++i) {
-      const Vec3f g = (pos[i] - box.min()) / cell;
-      cells[{int(g.x()), int(g.y()), int(g.z())}].push_back(Index(i));
-    }
-    if (cells.size() <= budget) break;
-    cell *= std::sqrt(float(cells.size()) / float(budget)) * 1.05f;
-  }
-  if (cells.size() > 2 * budget) return;  // not thinned: no implicit rather than a huge system
-  for (const auto& [key, members] : cells) {
-    Vec3f mean = Vec3f::Zero(), normal = Vec3f::Zero();
-    for (Index i : members)
-      mean += pos[i], normal += nrm[i];
-    mean /= float(members.size());
-    if (normal.squaredNorm() == 0) continue;
-    Index best = members.front();
-    for (Index i : members)
-      if ((pos[i] - mean).squaredNorm() < (pos[best] - mean).squaredNorm()) best = i;
-    out_pos.push_back(pos[best]);
-    out_nrm.push_back(normal.normalized());
-  }
-}
-
 /// The scan's roughness at the rim: quadric_roughness at up to kRoughnessQueries band points
 /// within `reach` of the rim.
 double rim_roughness(const FillPreparation::Impl& s, const HoleSetup& h, float reach) {
@@ -92,9 +51,10 @@ void follow_rim_implicit(const FillPreparation::Impl& s, HoleSetup& h) {
   if (!(h.frame.rms_height >= kMinBandRelief * unit)) return;
   const double smoothing =
       rim_roughness(s, h, h.spline_reach) >= kSmoothFromRoughness * unit ? kNoisySmoothing : 0;
-  std::vector<Vec3f> pts, nrm;
-  thin_evenly(h.band_pos, h.band_nrm, kBandCells, pts, nrm);
-  const RimImplicit f(pts, nrm, kOffsetSpacings * unit, h.frame.origin, h.band_outer, smoothing);
+  // Even coverage of the band, each normal averaged over its cell (spatial/thin_evenly.h).
+  const ThinnedSample band = thin_evenly(h.band_pos, h.band_nrm, kBandCells);
+  const RimImplicit f(band.positions, band.normals, kOffsetSpacings * unit, h.frame.origin,
+                      h.band_outer, smoothing);
   if (!f.ok()) return;
 
   // Each interior height moves along w to the implicit's zero nearest the spline's surface;
