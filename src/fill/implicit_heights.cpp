@@ -47,6 +47,11 @@ double rim_roughness(const FillPreparation::Impl& s, const HoleSetup& h, float r
 
 void follow_rim_implicit(const FillPreparation::Impl& s, HoleSetup& h) {
   if (h.samples.empty() || h.band_pos.size() < 4 || h.rim_pos.empty()) return;
+  // A quantised depth frame's normals are its steps' (HoleSetup::depth_step): the surface under
+  // the steps is the cross-validated spline's, and an implicit through those normals turns
+  // with the steps (Kinect hole 3 with its detected rim: 0.57 → 1.62 s; docs/fill.md "Session
+  // 13: no implicit on a quantised frame").
+  if (h.depth_step > 0) return;
   const float unit = std::max(s.spacing, h.sample_spacing);
   if (!(h.frame.rms_height >= kMinBandRelief * unit)) return;
   const double smoothing =

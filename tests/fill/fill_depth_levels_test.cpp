@@ -208,6 +208,47 @@ TEST(FillDepthLevels, ContinuousDepthsAreLeftAsTheyAre) {
   EXPECT_EQ(a.added.positions, b.added.positions);
 }
 
+// The leaning wall curved into a trough, z = 2 + 0.6 x + 4 x² (columns within 30 of the
+// middle), quantised like the wall: its band is curved enough for the rim's implicit surface,
+// which a quantised frame does without (its normals are the steps'; docs/fill.md "Session 13:
+// no implicit on a quantised frame").
+float trough_depth(int col, int row) {
+  const float u = test::depth_frame_ray(kWidth, kHeight, kPitch, float(col), float(row)).x();
+  // z = t on the ray t (u, v, 1): 4 u² t² + (0.6 u − 1) t + 2 = 0, the nearer root.
+  const float b = 1.f - 0.6f * u;
+  return u == 0 ? 2.f / b : (b - std::sqrt(b * b - 32.f * u * u)) / (8.f * u * u);
+}
+
+TEST(FillDepthLevels, AQuantisedFrameDoesNotFollowTheRimImplicit) {
+  const auto frame = [](bool quantise) {
+    return test::sample_depth_frame(
+        kWidth, kHeight, kPitch,
+        [&](int c, int r) {
+          const float z = trough_depth(c, r) + noise(c, r);
+          return quantise ? quantised(z) : z;
+        },
+        [](int c, int r) { return !in_dropout(c, r) && std::abs(c - 60) < 30; });
+  };
+  FillOptions on, off;
+  on.method = off.method = FillMethod::Smooth;
+  off.implicit_surface = false;
+  const PointCloud steps = frame(true);
+  const HoleDetectionResult holes = dropout_hole(steps);
+  const FillResult a = fill_holes(steps, holes, on), b = fill_holes(steps, holes, off);
+  ASSERT_EQ(a.holes.size(), 1u);
+  ASSERT_GT(a.holes[0].depth_step, 0.f);
+  ASSERT_GT(a.added.size(), 300u);
+  EXPECT_EQ(a.added.positions, b.added.positions);
+  // The same trough with continuous depths: there the implicit does bend the surface.
+  const PointCloud smooth = frame(false);
+  const HoleDetectionResult smooth_holes = dropout_hole(smooth);
+  const FillResult c = fill_holes(smooth, smooth_holes, on),
+                   d = fill_holes(smooth, smooth_holes, off);
+  ASSERT_EQ(c.holes[0].depth_step, 0.f);
+  ASSERT_EQ(c.added.size(), d.added.size());
+  EXPECT_NE(c.added.positions, d.added.positions);
+}
+
 // The benchmark's Kinect frame (TUM RGB-D, depths in millimetres) with a hole of 22 spacings
 // punched into its table top: each new point lies on the ray of one removed point, so its depth
 // error is read pixel by pixel.
