@@ -49,8 +49,8 @@ void follow_rim_implicit(const FillPreparation::Impl& s, HoleSetup& h) {
   if (h.samples.empty() || h.band_pos.size() < 4 || h.rim_pos.empty()) return;
   // A quantised depth frame's normals are its steps' (HoleSetup::depth_step): the surface under
   // the steps is the cross-validated spline's, and an implicit through those normals turns
-  // with the steps (Kinect hole 3 with its detected rim: 0.57 → 1.62 s; docs/fill.md "Session
-  // 13: no implicit on a quantised frame").
+  // with the steps (Kinect hole 3 with its detected rim: 1.62 s from the truth with it, 0.57
+  // without; docs/fill.md "Session 13: no implicit on a quantised frame").
   if (h.depth_step > 0) return;
   const float unit = std::max(s.spacing, h.sample_spacing);
   if (!(h.frame.rms_height >= kMinBandRelief * unit)) return;

@@ -37,8 +37,9 @@ struct ChosenPatch {
   double fitness = 0, rmse = 0, color_rmse = 0;
   int iterations = 0;
   /// How far the refinement moved the copied points' centroid, in hole radii, and whether its
-  /// transform was kept (false: little overlap, or a shift beyond FillOptions::max_icp_shift;
-  /// the fitness and RMSE above are then the initial placement's).
+  /// transform was kept (false: not run — fewer than 6 copied points in the band —, little
+  /// overlap, or a shift beyond FillOptions::max_icp_shift; the fitness and RMSE above are then
+  /// the initial placement's).
   double shift = 0;
   bool refined = false;
 };
