@@ -95,6 +95,13 @@ Eigen::AlignedBox3f bounding_box(const PointCloud& cloud) {
   return box;
 }
 
+Vec3f centroid(std::span<const Vec3f> points) {
+  Vec3d c = Vec3d::Zero();
+  for (const Vec3f& q : points)
+    c += q.cast<double>();
+  return (c / double(std::max<std::size_t>(points.size(), 1))).cast<float>();
+}
+
 PointCloud select_points(const PointCloud& cloud, std::span<const Index> indices) {
   PointCloud out;
   const auto pick = [&](const auto& src, auto& dst) {

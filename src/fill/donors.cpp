@@ -31,13 +31,6 @@ std::vector<Vec3f> donor_normals(const PointCloud& donor) {
   return n;
 }
 
-Vec3f centroid(const std::vector<Vec3f>& p) {
-  Vec3d c = Vec3d::Zero();
-  for (const Vec3f& q : p)
-    c += q.cast<double>();
-  return (c / double(std::max<std::size_t>(p.size(), 1))).cast<float>();
-}
-
 }  // namespace
 
 const DonorSources::Range& DonorSources::source_of(Index i) const {

@@ -107,13 +107,6 @@ void check_patch_choice(const PatchChoice& choice, const std::vector<Candidate>&
 
 namespace {
 
-Vec3f centroid(std::span<const Vec3f> pts) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const Vec3f& q : pts)
-    sum += q.cast<double>();
-  return pts.empty() ? Vec3f::Zero() : Vec3f((sum / double(pts.size())).cast<float>());
-}
-
 // Keeps the refinement of the copy's placement when it held: enough overlap, and the copy
 // stayed near where the selector put it (FillOptions::max_icp_shift). Otherwise the placement
 // it started from stays, and `at_start` — the same registration run for no iteration — says

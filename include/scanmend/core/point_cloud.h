@@ -82,6 +82,9 @@ struct PointCloud {
 /// Axis-aligned bounding box of the positions (empty box for an empty cloud).
 Eigen::AlignedBox3f bounding_box(const PointCloud& cloud);
 
+/// Mean of the points, summed in double precision (zero for no points).
+Vec3f centroid(std::span<const Vec3f> points);
+
 /// The points `indices` of `cloud`, with all their attributes, in the order given. Triangles are
 /// kept when all three corners are selected (re-indexed); source indices are carried over.
 PointCloud select_points(const PointCloud& cloud, std::span<const Index> indices);
