@@ -177,6 +177,9 @@ Handler add_fill_command(CLI::App& app, Session& session) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--refine-count", o.candidates.refine_count,
                   "Best candidates refined in translation");
+  sub->add_option("--max-centers", o.candidates.max_centers,
+                  "At most this many candidate centres per hole; a coarser cover beyond (0: no "
+                  "limit)");
   sub->add_option("--rounds", o.cover_rounds,
                   "Fill rounds per hole: later rounds fill what earlier ones left open")
       ->check(CLI::Range(1, 10));

@@ -34,51 +34,64 @@ struct Scene {
   SelectContext ctx;
 };
 
-const Scene& scene() {
-  static const Scene s = [] {
-    Scene s;
-    const int n = 316;
-    const float cx = 150.5f, cy = 160.5f, r = 8.f;
-    const float e = 0.01f;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const float x = float(i), y = float(j);
-        if (std::hypot(x - cx, y - cy) < r) continue;
-        s.cloud.positions.emplace_back(x, y, relief(x, y));
-        const float hx = (relief(x + e, y) - relief(x - e, y)) / (2 * e);
-        const float hy = (relief(x, y + e) - relief(x, y - e)) / (2 * e);
-        s.cloud.normals.push_back(Vec3f(-hx, -hy, 1.f).normalized());
-        const float t = 2 * float(std::numbers::pi) * (0.94f * x + 0.34f * y) / 14.f;
-        s.cloud.colors.emplace_back(0.5f + 0.3f * std::sin(t) + 0.15f * std::sin(2 * t + 0.7f),
-                                    0.4f + 0.2f * std::sin(t + 2.f), 0.5f);
-      }
-    s.tree = std::make_unique<KdTree>(s.cloud.positions);
-    s.graph = build_knn_graph(*s.tree, 8);
-    s.curvatures = estimate_principal_curvatures(s.cloud, *s.tree);
-    s.hole.center = Vec3f(cx, cy, relief(cx, cy));
-    s.hole.radius = r;
-    s.excluded.assign(s.cloud.size(), 0);
-    for (Index i = 0; i < s.cloud.size(); ++i) {
-      const Vec3f& p = s.cloud.positions[i];
-      const float d = std::hypot(p.x() - cx, p.y() - cy);
-      if (d < r + 1.5f) s.hole.boundary.push_back(i), s.excluded[i] = 1;
-      if (p.x() < 1.5f || p.y() < 1.5f || p.x() > n - 2.5f || p.y() > n - 2.5f) s.excluded[i] = 1;
+// Built in place: the context points into the scene.
+void build_scene(Scene& s, float r) {
+  const int n = 316;
+  const float cx = 150.5f, cy = 160.5f;
+  const float e = 0.01f;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const float x = float(i), y = float(j);
+      if (std::hypot(x - cx, y - cy) < r) continue;
+      s.cloud.positions.emplace_back(x, y, relief(x, y));
+      const float hx = (relief(x + e, y) - relief(x - e, y)) / (2 * e);
+      const float hy = (relief(x, y + e) - relief(x, y - e)) / (2 * e);
+      s.cloud.normals.push_back(Vec3f(-hx, -hy, 1.f).normalized());
+      const float t = 2 * float(std::numbers::pi) * (0.94f * x + 0.34f * y) / 14.f;
+      s.cloud.colors.emplace_back(0.5f + 0.3f * std::sin(t) + 0.15f * std::sin(2 * t + 0.7f),
+                                  0.4f + 0.2f * std::sin(t + 2.f), 0.5f);
     }
-    s.ctx.tree = s.tree.get();
-    s.ctx.graph = &s.graph;
-    s.ctx.k1 = s.curvatures.k1;
-    s.ctx.k2 = s.curvatures.k2;
-    s.ctx.excluded = s.excluded;
-    s.ctx.spacing = 1.f;
-    return s;
-  }();
-  return s;
+  s.tree = std::make_unique<KdTree>(s.cloud.positions);
+  s.graph = build_knn_graph(*s.tree, 8);
+  s.curvatures = estimate_principal_curvatures(s.cloud, *s.tree);
+  s.hole.center = Vec3f(cx, cy, relief(cx, cy));
+  s.hole.radius = r;
+  s.excluded.assign(s.cloud.size(), 0);
+  for (Index i = 0; i < s.cloud.size(); ++i) {
+    const Vec3f& p = s.cloud.positions[i];
+    const float d = std::hypot(p.x() - cx, p.y() - cy);
+    if (d < r + 1.5f) s.hole.boundary.push_back(i), s.excluded[i] = 1;
+    if (p.x() < 1.5f || p.y() < 1.5f || p.x() > n - 2.5f || p.y() > n - 2.5f) s.excluded[i] = 1;
+  }
+  s.ctx.tree = s.tree.get();
+  s.ctx.graph = &s.graph;
+  s.ctx.k1 = s.curvatures.k1;
+  s.ctx.k2 = s.curvatures.k2;
+  s.ctx.excluded = s.excluded;
+  s.ctx.spacing = 1.f;
 }
 
-void run(benchmark::State& state, bool dense) {
-  const Scene& s = scene();
+struct SceneHolder {
+  explicit SceneHolder(float r) { build_scene(scene, r); }
+  Scene scene;
+};
+
+const Scene& scene() {
+  static const SceneHolder h(8.f);
+  return h.scene;
+}
+
+// A hole of radius 4 on the same surface: ~50 k centres at the fine cover's pitch.
+const Scene& small_hole_scene() {
+  static const SceneHolder h(4.f);
+  return h.scene;
+}
+
+void run(benchmark::State& state, bool dense, const Scene& s = scene(),
+         std::size_t max_centers = CandidateOptions{}.max_centers) {
   CandidateOptions opt;
   opt.dense_rerank = dense;
+  opt.max_centers = max_centers;
   CandidateRanking r;
   for (auto _ : state) {
     r = rank_candidates(s.cloud, s.ctx, s.hole, opt);
@@ -104,12 +117,30 @@ void BM_RankCandidatesSignatureOnly(benchmark::State& state) {
   run(state, false);
 }
 
+// A small hole: the cover capped at max_centers (default) against the full fine cover.
+void BM_RankCandidatesSmallHoleCapped(benchmark::State& state) {
+  run(state, true, small_hole_scene());
+}
+void BM_RankCandidatesSmallHoleFullCover(benchmark::State& state) {
+  run(state, true, small_hole_scene(), 0);
+}
+
 BENCHMARK(BM_RankCandidatesDense)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_RankCandidatesSignatureOnly)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_RankCandidatesSmallHoleCapped)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_RankCandidatesSmallHoleFullCover)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->MeasureProcessCPUTime()

@@ -117,11 +117,12 @@ bool same_compare(const PolarCompareOptions& a, const PolarCompareOptions& b) {
 }  // namespace
 
 bool same_candidate_options(const CandidateOptions& a, const CandidateOptions& b) {
-  return a.cover_factor == b.cover_factor && a.context_factor == b.context_factor &&
-         a.min_center_distance == b.min_center_distance && a.rings == b.rings &&
-         a.rerank_count == b.rerank_count && a.top == b.top && a.angle_steps == b.angle_steps &&
-         a.refine_count == b.refine_count && a.dense_rerank == b.dense_rerank &&
-         a.allow_mirror == b.allow_mirror && a.min_fill_fraction == b.min_fill_fraction &&
+  return a.cover_factor == b.cover_factor && a.max_centers == b.max_centers &&
+         a.context_factor == b.context_factor && a.min_center_distance == b.min_center_distance &&
+         a.rings == b.rings && a.rerank_count == b.rerank_count && a.top == b.top &&
+         a.angle_steps == b.angle_steps && a.refine_count == b.refine_count &&
+         a.dense_rerank == b.dense_rerank && a.allow_mirror == b.allow_mirror &&
+         a.min_fill_fraction == b.min_fill_fraction &&
          a.max_relative_rms_height == b.max_relative_rms_height &&
          a.min_normal_dot == b.min_normal_dot && a.geometry_weights == b.geometry_weights &&
          a.color_weights == b.color_weights && a.sensitivity == b.sensitivity &&

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <ranges>
 #include <unordered_map>
 
 #include <Eigen/Geometry>
@@ -77,7 +79,9 @@ struct Evaluated {
   int reject = 0;  // 1 excluded, 2 sparse, 3 fold
   LocalFrame frame;
   std::size_t points = 0;
-  RotatedStats stats;
+  // Only for the centres that pass (often a minority: the Kinect frame's small holes keep 25 k
+  // of 86 k), so that the ranking's memory follows the evaluated patches.
+  std::unique_ptr<RotatedStats> stats;
 };
 
 // The cloud as the candidate patches read it, renumbered in the kd-tree's leaf order so that a
@@ -252,31 +256,49 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
   const PolarReference hole_ref = prepare_polar_reference(hole_desc, copt);
 
   // Candidate centres: a voxel cover at cover_factor × r; in each voxel the eligible point
-  // nearest the voxel's centre (ties by index), far enough from the hole.
-  const float cell = std::max(1e-12f, options.cover_factor * r);
+  // nearest the voxel's centre (ties by index), far enough from the hole. On a surface many
+  // times the hole's size the cover is made coarser until at most max_centers remain: the cost
+  // of the cover is centres × patch points, and a small hole on a large scan had hundreds of
+  // thousands of centres (docs/select.md, "Small holes on large scans"); the refinement below
+  // then searches each coarse cell at the fine cover's pitch first.
+  const float fine_cell = std::max(1e-12f, options.cover_factor * r);
   const Eigen::AlignedBox3f box = bounding_box(cloud);
   const float min_dist = options.min_center_distance * big_r;
-  struct Best {
-    float d2;
-    Index i;
+  auto eligible = [&](Index i) {
+    return (ctx.excluded.empty() || !ctx.excluded[i]) &&
+           (pos[i] - hole.center).squaredNorm() >= min_dist * min_dist;
   };
-  std::unordered_map<std::uint64_t, Best> voxels;
-  for (Index i = 0; i < n; ++i) {
-    if (!ctx.excluded.empty() && ctx.excluded[i]) continue;
-    if ((pos[i] - hole.center).squaredNorm() < min_dist * min_dist) continue;
-    const Eigen::Array3f g = (pos[i] - box.min()).array() / cell;
-    const Eigen::Array3i gi = g.floor().cast<int>();
-    const std::uint64_t key =
-        (std::uint64_t(gi.x()) << 42) ^ (std::uint64_t(gi.y()) << 21) ^ std::uint64_t(gi.z());
-    const float d2 = (g - gi.cast<float>() - 0.5f).matrix().squaredNorm();
-    auto [it, inserted] = voxels.try_emplace(key, Best{d2, i});
-    if (!inserted && d2 < it->second.d2) it->second = {d2, i};
+  // One point per voxel of side `c` among `points` (eligible ones), increasing.
+  auto voxel_cover = [&](float c, auto&& points) {
+    struct Best {
+      float d2;
+      Index i;
+    };
+    std::unordered_map<std::uint64_t, Best> voxels;
+    for (Index i : points) {
+      if (!eligible(i)) continue;
+      const Eigen::Array3f g = (pos[i] - box.min()).array() / c;
+      const Eigen::Array3i gi = g.floor().cast<int>();
+      const std::uint64_t key =
+          (std::uint64_t(gi.x()) << 42) ^ (std::uint64_t(gi.y()) << 21) ^ std::uint64_t(gi.z());
+      const float d2 = (g - gi.cast<float>() - 0.5f).matrix().squaredNorm();
+      auto [it, inserted] = voxels.try_emplace(key, Best{d2, i});
+      if (!inserted && d2 < it->second.d2) it->second = {d2, i};
+    }
+    std::vector<Index> kept;
+    kept.reserve(voxels.size());
+    for (const auto& kv : voxels)
+      kept.push_back(kv.second.i);
+    std::sort(kept.begin(), kept.end());
+    return kept;
+  };
+  const auto all_points = std::views::iota(Index(0), Index(n));
+  float cell = fine_cell;
+  std::vector<Index> centers = voxel_cover(cell, all_points);
+  while (options.max_centers > 0 && centers.size() > options.max_centers) {
+    cell *= 1.05f * float(std::sqrt(double(centers.size()) / double(options.max_centers)));
+    centers = voxel_cover(cell, all_points);
   }
-  std::vector<Index> centers;
-  centers.reserve(voxels.size());
-  for (const auto& kv : voxels)
-    centers.push_back(kv.second.i);
-  std::sort(centers.begin(), centers.end());
   out.centers = centers.size();
   report(0.1);
 
@@ -320,9 +342,11 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
     std::array<std::vector<SectorItem>, kRotations> by_sector;
     std::vector<double> psum;
     std::vector<float> pmax, pmin;
+    RotatedStats stats;
 #pragma omp for schedule(dynamic, 8)
     for (std::ptrdiff_t ci = 0; ci < std::ptrdiff_t(centers.size()); ++ci) {
       Evaluated& e = eval[ci];
+      stats = RotatedStats{};
       LocalFrame f;
       e.reject = build_patch(centers[ci], sc, f);
       e.points = disc.size();
@@ -369,7 +393,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
                                    [&](const SectorItem& it) { return it.rho > limit; }) -
               items.begin());
           if (k == 0) continue;
-          e.stats.count[rot] += k;
+          stats.count[rot] += k;
           for (int q = 0; q < 5; ++q) {
             sum[rot][q] += psum[k * 5 + q];
             mx[rot][q] = std::max(mx[rot][q], pmax[k * 5 + q]);
@@ -378,8 +402,8 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
         }
       }
       for (int rot = 0; rot < kRotations; ++rot) {
-        const std::size_t cnt = e.stats.count[rot];
-        auto& sig = e.stats.geometry_color[rot];
+        const std::size_t cnt = stats.count[rot];
+        auto& sig = stats.geometry_color[rot];
         if (cnt == 0) continue;
         for (int q = 0; q < 5; ++q) {
           sig[3 * q] = float(sum[rot][q] / double(cnt));
@@ -387,6 +411,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
           sig[3 * q + 2] = mn[rot][q];
         }
       }
+      e.stats = std::make_unique<RotatedStats>(stats);
       e.ok = true;
     }
   }
@@ -413,7 +438,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
     for (std::size_t ci : valid)
       for (int rot = 0; rot < kRotations; ++rot)
         for (int j = 0; j < m; ++j)
-          rows.push_back(eval[ci].stats.geometry_color[rot][offset + j]);
+          rows.push_back(eval[ci].stats->geometry_color[rot][offset + j]);
     const std::vector<float> sim = signature_similarity(ref, rows, weights, options.sensitivity);
     std::vector<Candidate> list;
     list.reserve(valid.size());
@@ -426,7 +451,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
       cand.patch_points = e.points;
       cand.signature_similarity = -1;
       for (int rot = 0; rot < kRotations; ++rot) {
-        const float s = e.stats.count[rot] ? sim[a * kRotations + rot] : 0.f;
+        const float s = e.stats->count[rot] ? sim[a * kRotations + rot] : 0.f;
         if (s > cand.signature_similarity)
           cand.signature_similarity = s, cand.signature_rotation = rot;
       }
@@ -490,62 +515,70 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
       // trial's outcome depends on its centre alone, and neighbouring candidates share most of
       // their cells, so each distinct centre is evaluated once (dragon: 35–45 % of the trials
       // were repeats) and centres the cover already rejected are not grown again; the choices
-      // are then replayed in the original order.
-      const std::size_t refine = std::min(options.refine_count, list.size());
-      std::vector<std::vector<Index>> around(refine);
-      std::vector<Index> trials;
-      std::vector<Neighbor> nb;
-      for (std::size_t a = 0; a < refine; ++a) {
-        ctx.tree->radius(list[a].center, cell, nb);
-        for (const Neighbor& q : nb)
-          around[a].push_back(q.index);
-        trials.insert(trials.end(), around[a].begin(), around[a].end());
-      }
-      std::sort(trials.begin(), trials.end());
-      trials.erase(std::unique(trials.begin(), trials.end()), trials.end());
-      std::vector<Candidate> trial(trials.size());
-      std::vector<std::uint8_t> ok(trials.size(), 0);
+      // are then replayed in the original order. A coarsened cover (max_centers) is first
+      // searched within its own cell at the fine cover's pitch (`pitch`), then as before.
+      auto refine_within = [&](float radius, float pitch) {
+        const std::size_t refine = std::min(options.refine_count, list.size());
+        std::vector<std::vector<Index>> around(refine);
+        std::vector<Index> trials;
+        std::vector<Neighbor> nb;
+        for (std::size_t a = 0; a < refine; ++a) {
+          ctx.tree->radius(list[a].center, radius, nb);
+          for (const Neighbor& q : nb)
+            around[a].push_back(q.index);
+          if (pitch > 0) {
+            std::sort(around[a].begin(), around[a].end());
+            around[a] = voxel_cover(pitch, around[a]);
+          }
+          trials.insert(trials.end(), around[a].begin(), around[a].end());
+        }
+        std::sort(trials.begin(), trials.end());
+        trials.erase(std::unique(trials.begin(), trials.end()), trials.end());
+        std::vector<Candidate> trial(trials.size());
+        std::vector<std::uint8_t> ok(trials.size(), 0);
 #pragma omp parallel
-      {
-        PatchScratch sc(n);
+        {
+          PatchScratch sc(n);
 #pragma omp for schedule(dynamic, 1)
-        for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(trials.size()); ++q) {
-          const Index c = trials[q];
-          if (!ctx.excluded.empty() && ctx.excluded[c]) continue;
-          if ((pos[c] - hole.center).squaredNorm() < min_dist * min_dist) continue;
-          const auto known = std::lower_bound(centers.begin(), centers.end(), c);
-          if (known != centers.end() && *known == c && eval[known - centers.begin()].reject)
-            continue;
-          Candidate& t = trial[q];
-          if (build_patch(c, sc, t.frame) != 0) continue;
-          t.center_index = c, t.center = pos[c], t.patch_points = sc.disc.size();
-          dense(t, sc.disc, color);
-          ok[q] = 1;
+          for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(trials.size()); ++q) {
+            const Index c = trials[q];
+            if (!eligible(c)) continue;
+            const auto known = std::lower_bound(centers.begin(), centers.end(), c);
+            if (known != centers.end() && *known == c && eval[known - centers.begin()].reject)
+              continue;
+            Candidate& t = trial[q];
+            if (build_patch(c, sc, t.frame) != 0) continue;
+            t.center_index = c, t.center = pos[c], t.patch_points = sc.disc.size();
+            dense(t, sc.disc, color);
+            ok[q] = 1;
+          }
         }
-      }
-      for (std::size_t a = 0; a < refine; ++a) {
-        const Index own = list[a].center_index;
-        for (const Index c : around[a]) {
-          if (c == own) continue;
-          const std::size_t q =
-              std::size_t(std::lower_bound(trials.begin(), trials.end(), c) - trials.begin());
-          if (!ok[q] || !(trial[q].dense_distance < list[a].dense_distance)) continue;
-          const float sim = list[a].signature_similarity;
-          const int srot = list[a].signature_rotation;
-          list[a] = trial[q];
-          list[a].signature_similarity = sim, list[a].signature_rotation = srot;
+        for (std::size_t a = 0; a < refine; ++a) {
+          const Index own = list[a].center_index;
+          for (const Index c : around[a]) {
+            if (c == own) continue;
+            const std::size_t q =
+                std::size_t(std::lower_bound(trials.begin(), trials.end(), c) - trials.begin());
+            if (!ok[q] || !(trial[q].dense_distance < list[a].dense_distance)) continue;
+            const float sim = list[a].signature_similarity;
+            const int srot = list[a].signature_rotation;
+            list[a] = trial[q];
+            list[a].signature_similarity = sim, list[a].signature_rotation = srot;
+          }
         }
-      }
-      std::stable_sort(list.begin(), list.end(), by_distance);
-      // Two candidates may have been refined onto the same centre: keep the first.
-      std::vector<Candidate> unique;
-      for (const Candidate& c : list) {
-        bool seen = false;
-        for (const Candidate& u : unique)
-          seen |= u.center_index == c.center_index;
-        if (!seen) unique.push_back(c);
-      }
-      list = std::move(unique);
+        std::stable_sort(list.begin(), list.end(), by_distance);
+        // Two candidates may have been refined onto the same centre: keep the first.
+        std::vector<Candidate> unique;
+        for (const Candidate& c : list) {
+          bool seen = false;
+          for (const Candidate& u : unique)
+            seen |= u.center_index == c.center_index;
+          if (!seen) unique.push_back(c);
+        }
+        list = std::move(unique);
+      };
+      if (cell > fine_cell) refine_within(cell, fine_cell);
+      refine_within(fine_cell, 0);
     };
     rerank(out.geometry, false);
     report(0.8);

@@ -41,7 +41,8 @@ Outcome judge_relief(const CandidateRanking& r, const HoleRegion& hole) {
 
 CandidateRanking rank_relief(float cx, float cy, bool dense, HoleRegion* hole_out = nullptr,
                              std::size_t max_patch_points = CandidateOptions{}.max_patch_points,
-                             float spacing = 1.f) {
+                             float spacing = 1.f,
+                             std::size_t max_centers = CandidateOptions{}.max_centers) {
   const int n = int(std::lround(100 / spacing));
   Scene s = test::make_scene(n, n, spacing, relief);
   HoleRegion hole = test::punch_hole(s, cx, cy, 5.f, 1.5f, relief);
@@ -50,6 +51,7 @@ CandidateRanking rank_relief(float cx, float cy, bool dense, HoleRegion* hole_ou
   CandidateOptions opt;
   opt.dense_rerank = dense;
   opt.max_patch_points = max_patch_points;
+  opt.max_centers = max_centers;
   CandidateRanking r = rank_candidates(s.cloud, h.ctx, hole, opt);
   if (hole_out) *hole_out = hole;
   return r;
@@ -98,6 +100,63 @@ TEST(RankCandidates, CoarseRankingOfALargeHoleStillFindsTheRelief) {
     EXPECT_TRUE(o.ok) << "offset " << o.offset << ", angle " << o.angle;
   }
   EXPECT_EQ(rank_relief(47, 52, false, nullptr, 0).coarse_cell, 0.f);
+}
+
+// A hole small against the surface: the cover is coarsened to max_centers (here 300 of the
+// relief's ~2900 centres) and the refinement searches each coarse cell at the fine pitch, so
+// the choice must still be lattice-equivalent and turned.
+TEST(RankCandidates, CoverCappedAtMaxCentersStillFindsTheRelief) {
+  const float holes[4][2] = {{47, 52}, {52, 64}, {28, 61}, {55, 30}};
+  for (const auto& c : holes) {
+    HoleRegion hole;
+    const CandidateRanking full = rank_relief(c[0], c[1], true, nullptr, 1000, 1.f, 0);
+    const CandidateRanking r = rank_relief(c[0], c[1], true, &hole, 1000, 1.f, 300);
+    EXPECT_GT(full.centers, 2000u);
+    EXPECT_LE(r.centers, 300u);
+    EXPECT_GT(r.centers, 150u);
+    const Outcome o = judge_relief(r, hole);
+    std::cout << "capped cover, hole (" << c[0] << ", " << c[1] << "): offset " << o.offset
+              << " angle " << o.angle << " (" << r.centers << " of " << full.centers
+              << " centres)\n";
+    EXPECT_TRUE(o.ok) << "offset " << o.offset << ", angle " << o.angle;
+  }
+}
+
+// One source only: the relief motif, windowed, at (30, 50) and again at (70, 50) on a flat plane;
+// the hole sits in the first copy, so the right source is the same place in the second. With
+// the cover capped at 700 of its ~2900 centres (cells 3.5 units across, twice the fine pitch)
+// the nearest coarse centre can lie beyond the fine refinement's reach (1.75 units); the
+// search of the coarse cells at the fine pitch must bring the choice onto it exactly (without
+// it: 1, 1 and 1.4 units off). Far coarser covers lose the source (at 300 centres, 2 of these
+// 3 holes): docs/select.md, "Small holes on large scans".
+float two_motifs(float x, float y) {
+  auto motif = [](float u, float v) {
+    return relief(u + 30.f, v + 50.f) * std::exp(-(u * u + v * v) / (2 * 10.f * 10.f));
+  };
+  return motif(x - 30.f, y - 50.f) + motif(x - 70.f, y - 50.f);
+}
+
+TEST(RankCandidates, CappedCoverRefinesToTheOneTrueSource) {
+  const float holes[3][2] = {{33, 52}, {28, 47}, {31, 55}};
+  for (const auto& c : holes) {
+    Scene s = test::make_scene(100, 100, 1.f, two_motifs);
+    const HoleRegion hole = test::punch_hole(s, c[0], c[1], 5.f, 1.5f, two_motifs);
+    ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
+    h.ctx.spacing = 1.f;
+    CandidateOptions opt;
+    opt.max_centers = 700;
+    const CandidateRanking r = rank_candidates(s.cloud, h.ctx, hole, opt);
+    ASSERT_FALSE(r.geometry.empty());
+    EXPECT_LE(r.centers, 700u);
+    const Candidate& best = r.geometry.front();
+    const float off = std::hypot(best.center.x() - (c[0] + 40.f), best.center.y() - c[1]);
+    const float angle =
+        test::map_angle_error(test::world_map(best, r.hole_frame), Eigen::Matrix2f::Identity());
+    std::cout << "one true source, hole (" << c[0] << ", " << c[1] << "): offset " << off
+              << " angle " << angle << " (" << r.centers << " centres)\n";
+    EXPECT_LE(off, 0.5f);
+    EXPECT_LE(angle, 12.f);
+  }
 }
 
 // Stripes with an asymmetric profile, at 20°: the chosen colour patch, mapped onto the hole,
@@ -200,18 +259,24 @@ TEST(RankCandidates, DeterministicWhateverTheThreadCount) {
   const HoleRegion hole = test::punch_hole(s, 40.f, 41.f, 5.f, 1.5f, relief);
   ContextHolder h(s, test::exclusion_mask(s.cloud, hole, 1.5f, 1.5f));
   const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const CandidateRanking one = rank_candidates(s.cloud, h.ctx, hole);
-  omp_set_num_threads(std::max(2, threads));
-  const CandidateRanking many = rank_candidates(s.cloud, h.ctx, hole);
-  omp_set_num_threads(threads);
-  ASSERT_EQ(one.geometry.size(), many.geometry.size());
-  ASSERT_FALSE(one.geometry.empty());
-  for (std::size_t i = 0; i < one.geometry.size(); ++i) {
-    EXPECT_EQ(one.geometry[i].center_index, many.geometry[i].center_index);
-    EXPECT_EQ(one.geometry[i].rotation, many.geometry[i].rotation);
-    EXPECT_EQ(one.geometry[i].dense_distance, many.geometry[i].dense_distance);
-    EXPECT_EQ(one.geometry[i].signature_similarity, many.geometry[i].signature_similarity);
+  // The full cover, and one capped to a coarser cover (its two-stage refinement).
+  for (const std::size_t max_centers : {CandidateOptions{}.max_centers, std::size_t(300)}) {
+    CandidateOptions opt;
+    opt.max_centers = max_centers;
+    omp_set_num_threads(1);
+    const CandidateRanking one = rank_candidates(s.cloud, h.ctx, hole, opt);
+    omp_set_num_threads(std::max(2, threads));
+    const CandidateRanking many = rank_candidates(s.cloud, h.ctx, hole, opt);
+    omp_set_num_threads(threads);
+    ASSERT_EQ(one.centers, many.centers);
+    ASSERT_EQ(one.geometry.size(), many.geometry.size());
+    ASSERT_FALSE(one.geometry.empty());
+    for (std::size_t i = 0; i < one.geometry.size(); ++i) {
+      EXPECT_EQ(one.geometry[i].center_index, many.geometry[i].center_index);
+      EXPECT_EQ(one.geometry[i].rotation, many.geometry[i].rotation);
+      EXPECT_EQ(one.geometry[i].dense_distance, many.geometry[i].dense_distance);
+      EXPECT_EQ(one.geometry[i].signature_similarity, many.geometry[i].signature_similarity);
+    }
   }
 }
 

@@ -41,6 +41,10 @@ struct CandidateOptions {
   /// Candidate centres are about cover_factor × hole radius apart. 0.35 with refine_count 16
   /// measured right on 8/8 holes of the repeated-relief fixture (0.5: 6/8; docs/select.md).
   float cover_factor = 0.35f;
+  /// At most this many candidate centres: on a surface many times the hole's size the cover is
+  /// coarsened to this count (and the refinement searches the coarse cells at the fine pitch),
+  /// so that a hole's ranking costs about the same whatever the scan's size; 0 = no limit.
+  std::size_t max_centers = 32768;
   /// The compared context extends from the hole's rim to context_factor × hole radius.
   float context_factor = 1.6f;
   /// Candidate centres must be at least this × context radius from the hole's centre, so that a
