@@ -107,22 +107,28 @@ void check_patch_choice(const PatchChoice& choice, const std::vector<Candidate>&
 
 namespace {
 
-// Keeps the refinement of the copy's placement when it held: enough overlap, and the copy
-// stayed near where the selector put it (FillOptions::max_icp_shift). Otherwise the placement
-// it started from stays, and `at_start` — the same registration run for no iteration — says
-// how that one meets the rim, so that the report and the band-fitness gate describe the
-// placement that is used.
-template <class Register>
-void refine_placement(const RegistrationResult& reg, const Register& at_start,
+// Refines the copy's placement by `registration` (ICP or coloured ICP, run with `options`) and
+// keeps the refinement when it held: enough overlap, and the copy stayed near where the
+// selector put it (FillOptions::max_icp_shift). Otherwise the placement it started from stays,
+// and the same registration run for no iteration says how that one meets the rim, so that the
+// report and the band-fitness gate describe the placement that is used.
+template <class Options, class Registration>
+void refine_placement(const Options& options, const Registration& registration,
                       std::span<const Vec3f> source, float radius, float max_shift,
                       PlacedPatch& p) {
+  const auto run = [&](int iterations) {
+    Options o = options;
+    o.convergence.max_iterations = iterations;
+    return registration(o);
+  };
+  const RegistrationResult reg = run(options.convergence.max_iterations);
   const Vec3f c = centroid(source);
   const Vec3f from = (p.transform * c.homogeneous()).head<3>();
   const Vec3f to = (reg.transformation * c.homogeneous()).head<3>();
   p.report.shift = (to - from).norm() / std::max(radius, 1e-30f);
   p.report.refined =
       reg.fitness >= 0.3 && std::isfinite(reg.inlier_rmse) && p.report.shift <= max_shift;
-  const RegistrationResult kept = p.report.refined ? reg : at_start();
+  const RegistrationResult kept = p.report.refined ? reg : run(0);
   p.report.fitness = kept.fitness;
   p.report.rmse = kept.inlier_rmse;
   p.report.color_rmse = kept.color_rmse;
@@ -147,16 +153,11 @@ PlacedPatch place_geometry(const FillPreparation::Impl& s, const HoleSetup& h,
   IcpOptions io = options.icp;
   if (!std::isfinite(io.max_correspondence_distance))
     io.max_correspondence_distance = std::max(2 * s.spacing, 0.25f * h.r_max);
-  if (icp_src.size() >= 6) {
-    const auto run = [&](int iterations) {
-      IcpOptions o = io;
-      o.convergence.max_iterations = iterations;
-      return icp(icp_src, *h.band_tree, p.transform, o, h.band_nrm);
-    };
+  if (icp_src.size() >= 6)
     refine_placement(
-        run(io.convergence.max_iterations), [&] { return run(0); }, src_pos, h.r_max,
-        options.max_icp_shift, p);
-  }
+        io,
+        [&](const IcpOptions& o) { return icp(icp_src, *h.band_tree, p.transform, o, h.band_nrm); },
+        src_pos, h.r_max, options.max_icp_shift, p);
   apply_adjustment(h, choice.adjust, p);
   return p;
 }
@@ -178,14 +179,12 @@ PlacedPatch place_color(const FillPreparation::Impl& s, const HoleSetup& h,
     ColoredIcpOptions co;
     co.max_correspondence_distance = std::max(4 * s.spacing, 0.5f * h.r_max);
     co.trim_fraction = 0.9f;
-    const auto run = [&](int iterations) {
-      ColoredIcpOptions o = co;
-      o.convergence.max_iterations = iterations;
-      return colored_icp(bs, bc, h.band_pos, h.band_col, p.transform, o);
-    };
     refine_placement(
-        run(co.convergence.max_iterations), [&] { return run(0); }, cpos, h.r_max,
-        options.max_icp_shift, p);
+        co,
+        [&](const ColoredIcpOptions& o) {
+          return colored_icp(bs, bc, h.band_pos, h.band_col, p.transform, o);
+        },
+        cpos, h.r_max, options.max_icp_shift, p);
   }
   apply_adjustment(h, choice.adjust, p);
   return p;

@@ -33,11 +33,12 @@ struct Field {
 std::string header(const std::vector<Field>& fields, std::size_t width, std::size_t height,
                    const std::string& data) {
   std::string names, sizes, types, counts;
+  // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on " " + std::string&&.
   for (const Field& f : fields) {
-    names += " " + f.name;
-    sizes += " " + std::to_string(f.size);
-    types += std::string(" ") + f.type;
-    counts += " " + std::to_string(f.count);
+    names.append(" ").append(f.name);
+    sizes.append(" ").append(std::to_string(f.size));
+    types.append(" ").push_back(f.type);
+    counts.append(" ").append(std::to_string(f.count));
   }
   return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS" + names + "\nSIZE" +
          sizes + "\nTYPE" + types + "\nCOUNT" + counts + "\nWIDTH " + std::to_string(width) +
