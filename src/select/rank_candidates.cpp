@@ -600,15 +600,7 @@ CandidateRanking rank_candidates(const PointCloud& cloud, const SelectContext& c
   SCANMEND_CHECK(hole.radius > 0, "hole radius must be positive");
   const float spacing = ctx.spacing > 0 ? ctx.spacing : estimate_spacing(*ctx.tree).median_kth;
   const double grow_r = 1.25 * options.context_factor * hole.radius;
-  // The points a patch would hold, counted around the hole (its own disc is empty: the count
-  // is scaled by the disc's share of the ball's cross-section). π (1.25 R)² / s² overestimates
-  // irregular samplings 2–5 times (the spacing is a nearest-neighbour distance), and a coarse
-  // copy of such a cloud keeps most of its points at the cost of a second kd-tree and graph
-  // (docs/select.md, "Small holes on large scans").
-  std::vector<Neighbor> ball;
-  if (options.max_patch_points > 0) ctx.tree->radius(hole.center, float(grow_r), ball);
-  const double hole_share = std::min(0.75, std::pow(double(hole.radius) / grow_r, 2.0));
-  const double per_patch = double(ball.size()) / (1.0 - hole_share);
+  const double per_patch = std::numbers::pi * grow_r * grow_r / (double(spacing) * spacing);
   if (options.max_patch_points == 0 || !(spacing > 0) || per_patch <= options.max_patch_points)
     return rank_on(cloud, ctx, hole, options);
   // A large hole: rank on one representative per cell of about max_patch_points per patch, and

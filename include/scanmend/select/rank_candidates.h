@@ -73,8 +73,7 @@ struct CandidateOptions {
   std::array<float, 9> color_weights{1, 1, 1, 1, 1, 1, 1, 1, 1};  ///< w_j for g1–g9
   float sensitivity = 2.0f;                                       ///< r of Eq. 8
   PolarCompareOptions compare;
-  /// When a patch would hold more points than this (the points within 1.25 R of the hole's
-  /// centre, over the share of that disc outside the hole), the ranking runs
+  /// When a patch would hold more points than this (π (1.25 R)² / spacing²), the ranking runs
   /// on a coarse copy of the cloud (coarse_cloud.h) with about this many points per patch, so
   /// that its cost does not grow with the hole's size in spacings; 0 never coarsens.
   std::size_t max_patch_points = 1000;
