@@ -228,7 +228,7 @@ def scaling_plot(rows, path):
         return None
     fig, ax = plt.subplots(figsize=(5, 3.6), dpi=80)
     any_line = False
-    for cmd in ("info", "normals", "detect", "fill"):
+    for cmd in ("info", "normals", "detect", "fill", "fill_small"):
         pts = [(r["points"], r["run"]["wall_s"]) for r in rows
                if r["command"] == cmd and r["run"]["status"] == "ok"]
         if pts:
@@ -297,7 +297,11 @@ def write(doc, out_dir):
     L += fill_summary(doc)
     L += ["", "## Summary: detection", ""] + det_summary(doc)
     if doc.get("scaling"):
-        L += ["", "## Scaling (dragon resampled from its mesh, area-weighted, seed 7)", ""]
+        L += ["", "## Scaling (dragon resampled from its mesh, area-weighted, seed 7)", "",
+              "`fill`: the six punched holes (radius 3 % of the diagonal) on their true rims; "
+              "`fill_small`: the same resampling with three holes of radius 0.6 % instead, the "
+              "fill's worst case at scale (a hole's candidate cover grows with the scan's area "
+              "over the hole's).", ""]
         L += scaling_md(doc["scaling"])
     L += ["", "## Peers: versions and parameters", ""]
     for k, v in doc["peers"].items():

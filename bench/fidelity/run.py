@@ -29,6 +29,10 @@ PY = "/usr/bin/python3"
 PEERS = os.path.join(REPO, "bench", "peers")
 MODELS = ["bunny_closed", "armadillo", "rocker_arm"]
 SCALING_HOLES = 6  # ball holes punched in each resampled dragon (radius 3 % of the diagonal)
+# A second resampling with small holes (radius 0.6 % of the diagonal): a hole's candidate cover
+# grows with the scan's area over the hole's, so small holes are the fill's worst case at scale
+# (docs/select.md, "Small holes on large scans").
+SCALING_SMALL_HOLES, SCALING_SMALL_RADIUS = 3, 0.006
 README_CASE = "bunny_photo_holes"  # the README's before/after picture
 SEEDS = {"bunny_closed": 11, "armadillo": 12, "rocker_arm": 13, "room_fragment_rgb": 14,
          "kinect_tabletop_rgb": 15, "bunny_photo": 16, "dragon": 17, "dragon/0": 18,
@@ -407,8 +411,23 @@ class Bench:
             for p in (f, holes, truth):
                 if os.path.exists(p):
                     os.remove(p)
+            # The same surface with three small holes, filled on its true holes.
+            fs = os.path.join(sdir, f"dragon_small_{n}.ply")
+            truth_s = os.path.join(sdir, f"truth_small_holes_{n}.json")
+            cases.resample_mesh(os.path.join(self.a.data, "dragon.ply"), n, 7, fs,
+                                n_holes=SCALING_SMALL_HOLES, hole_radius=SCALING_SMALL_RADIUS,
+                                holes_out=truth_s)
+            st = os.path.join(sdir, f"fill_small_{n}_stats.json")
+            outp = os.path.join(sdir, f"fill_small_{n}.ply")
+            r = self.sm("fill", fs, "--holes", truth_s, "-o", outp, stats=st, outputs=[outp],
+                        timeout=300)
+            rows.append({"points": n, "command": "fill_small", "run": slim(r)})
+            log(f"scaling {n:8d} fill_small {r['status']} wall={fmt(r.get('wall_s'))}")
+            for p in (fs, truth_s, outp):
+                if os.path.exists(p):
+                    os.remove(p)
         fits = {}
-        for cmd in ("info", "normals", "detect", "fill"):
+        for cmd in ("info", "normals", "detect", "fill", "fill_small"):
             pts = [(r["points"], r["run"]["wall_s"]) for r in rows
                    if r["command"] == cmd and r["run"]["status"] == "ok"]
             if len(pts) >= 2:
