@@ -341,22 +341,28 @@ FillResult fill_holes(const FillPreparation& prep, const FillOptions& options) {
     result.seconds = seconds_since(t0);
     return result;
   }
-  ProgressReporter progress(options.progress, "fill", todo.size());
   // The candidate rankings first, one hole at a time with every thread on it: a ranking holds
   // its cover and, for a large patch, a coarse copy of the cloud with its own kd-tree and graph
   // (docs/select.md), and two at once were the fill's peak memory (three small holes on a 4 M
   // scan: see docs/select.md, "Small holes on large scans"). The prepared rankings are cached
   // and deterministic, so the fills below read the same ones; an error is left for its hole's
   // fill to raise in hole order.
+  std::vector<const Hole*> to_rank;
   for (const Hole* hole : todo) {
     const HoleChoice* choice = choice_for(options, hole->id);
     const FillMethod method = choice && choice->method ? *choice->method : options.method;
-    if (method != FillMethod::Context) continue;
+    if (method == FillMethod::Context) to_rank.push_back(hole);
+  }
+  ProgressReporter ranking_progress(options.progress, "fill select", to_rank.size());
+  for (std::size_t k = 0; k < to_rank.size(); ++k) {
     try {
-      s.ranking(*hole, options.candidates);
+      s.ranking(*to_rank[k], options.candidates);
     } catch (...) {
     }
+    ranking_progress.step(k + 1);
   }
+  ranking_progress.finish();
+  ProgressReporter progress(options.progress, "fill", todo.size());
   std::vector<HoleOutput> outputs(todo.size());
   std::vector<std::exception_ptr> errors(todo.size());
   // Holes are independent (each reads the input only): one per thread, results per index; an

@@ -153,7 +153,7 @@ struct FillOptions {
   float min_noise_spacings = 0.15f;
   /// Largest thin-plate spline system (band points beyond it are subsampled evenly).
   std::size_t max_spline_points = 400;
-  ProgressCallback progress;  ///< stage "fill", one step per hole
+  ProgressCallback progress;  ///< stages "fill select" (one step per ranked hole), then "fill"
 };
 
 }  // namespace scanmend
