@@ -125,26 +125,15 @@ void BM_RankCandidatesSmallHoleFullCover(benchmark::State& state) {
   run(state, true, small_hole_scene(), 0);
 }
 
-BENCHMARK(BM_RankCandidatesDense)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_RankCandidatesSignatureOnly)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_RankCandidatesSmallHoleCapped)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_RankCandidatesSmallHoleFullCover)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
+// Every case: three timed iterations, wall clock, CPU of the whole process.
+void timed(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime()->UseRealTime();
+}
+
+BENCHMARK(BM_RankCandidatesDense)->Apply(timed);
+BENCHMARK(BM_RankCandidatesSignatureOnly)->Apply(timed);
+BENCHMARK(BM_RankCandidatesSmallHoleCapped)->Apply(timed);
+BENCHMARK(BM_RankCandidatesSmallHoleFullCover)->Apply(timed);
 
 }  // namespace
 }  // namespace scanmend

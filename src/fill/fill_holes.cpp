@@ -194,6 +194,11 @@ bool copy_context(const FillPreparation::Impl& s, const HoleSetup& h,
   return true;
 }
 
+/// The hole's method: its own choice's, else the request's.
+FillMethod method_of(const HoleChoice* choice, const FillOptions& options) {
+  return choice && choice->method ? *choice->method : options.method;
+}
+
 HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const HoleChoice* choice,
                     const FillOptions& options) {
   const auto t0 = Clock::now();
@@ -201,7 +206,7 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
   HoleFillReport& rep = out.report;
   rep.hole_id = hole.id;
   const bool colored = s.cloud.has_colors();
-  const FillMethod method = choice && choice->method ? *choice->method : options.method;
+  const FillMethod method = method_of(choice, options);
   const PatchChoice automatic;
   const PatchChoice& geometry_choice = choice ? choice->geometry : automatic;
   const PatchChoice* color_choice = choice && choice->color && colored ? &*choice->color : nullptr;
@@ -348,11 +353,9 @@ FillResult fill_holes(const FillPreparation& prep, const FillOptions& options) {
   // and deterministic, so the fills below read the same ones; an error is left for its hole's
   // fill to raise in hole order.
   std::vector<const Hole*> to_rank;
-  for (const Hole* hole : todo) {
-    const HoleChoice* choice = choice_for(options, hole->id);
-    const FillMethod method = choice && choice->method ? *choice->method : options.method;
-    if (method == FillMethod::Context) to_rank.push_back(hole);
-  }
+  for (const Hole* hole : todo)
+    if (method_of(choice_for(options, hole->id), options) == FillMethod::Context)
+      to_rank.push_back(hole);
   ProgressReporter ranking_progress(options.progress, "fill select", to_rank.size());
   for (std::size_t k = 0; k < to_rank.size(); ++k) {
     try {
