@@ -28,7 +28,7 @@ void Session::add_global_options(CLI::App& app) {
                  "Refuse inputs with more points than this (protects memory)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--nan-error", options.nonfinite_is_error,
-               "Treat NaN/Inf points as an error instead of dropping them");
+               "Treat NaN/Inf (or beyond ±1e18) points as an error instead of dropping them");
   app.add_flag("--keep-duplicates", options.keep_duplicates,
                "Keep points with identical positions instead of merging them");
 }

@@ -155,7 +155,7 @@ void clean_point_cloud(ReadResult& result, const ReadOptions& options, const std
   std::uint64_t nonfinite = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3f& p = cloud.positions[i];
-    finite[i] = std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+    finite[i] = is_usable_position(p);
     nonfinite += !finite[i];
   }
   if (nonfinite > 0 && options.nonfinite_is_error) {
@@ -163,8 +163,8 @@ void clean_point_cloud(ReadResult& result, const ReadOptions& options, const std
     while (finite[i])
       ++i;
     throw InputError(name + ": point " + std::to_string(cloud.source_index_of(Index(i))) +
-                     " has a non-finite coordinate (" + std::to_string(nonfinite) +
-                     " such points; non-finite points are refused)");
+                     " has a NaN/Inf or out-of-range coordinate (beyond ±1e18; " +
+                     std::to_string(nonfinite) + " such points; such points are refused)");
   }
   if (nonfinite == n)
     throw InputError(name + (n == 0 ? ": contains no points" : ": contains no finite point"));
@@ -218,7 +218,7 @@ void clean_point_cloud(ReadResult& result, const ReadOptions& options, const std
   diag.dropped_faces += dropped_faces;
   if (nonfinite)
     diag.warnings.push_back(name + ": dropped " + std::to_string(nonfinite) +
-                            " points with a NaN/Inf coordinate");
+                            " points with a NaN/Inf or out-of-range (beyond ±1e18) coordinate");
   if (merged)
     diag.warnings.push_back(name + ": merged " + std::to_string(merged) +
                             " points at exactly the position of an earlier point");

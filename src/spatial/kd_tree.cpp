@@ -9,6 +9,7 @@
 #include <nanoflann.hpp>
 
 #include "scanmend/core/error.h"
+#include "scanmend/core/point_cloud.h"
 
 namespace scanmend {
 namespace {
@@ -86,8 +87,13 @@ struct KdTree::Impl {
   }
 };
 
-KdTree::KdTree(std::span<const Vec3f> points, const KdTreeOptions& options)
-    : points_(points), impl_(std::make_unique<Impl>(points, std::max(1, options.leaf_size))) {}
+KdTree::KdTree(std::span<const Vec3f> points, const KdTreeOptions& options) : points_(points) {
+  // Every stage's neighbourhoods come from a tree: one check here keeps NaN and overflowing
+  // squared distances out of all of them (the readers drop such points before).
+  SCANMEND_CHECK(std::all_of(points.begin(), points.end(), is_usable_position),
+                 "KdTree: a coordinate is NaN/Inf or beyond ±1e18 (squared distances overflow)");
+  impl_ = std::make_unique<Impl>(points, std::max(1, options.leaf_size));
+}
 KdTree::~KdTree() = default;
 KdTree::KdTree(KdTree&&) noexcept = default;
 KdTree& KdTree::operator=(KdTree&&) noexcept = default;

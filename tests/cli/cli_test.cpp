@@ -113,6 +113,33 @@ TEST(Cli, ReaderWarningNamesTheFileOnceAndIsPrintedOnce) {
   EXPECT_NE(r.err.find("merged 1"), std::string::npos) << r.err;
 }
 
+// A coordinate of 1e30 among points in [0, 1] used to crash detection (its squared distances
+// overflow): it is dropped with the NaN points, or refused with --nan-error.
+TEST(Cli, OutOfRangeCoordinateIsDroppedWithAWarning) {
+  const auto dir = test::temp_dir("cli");
+  const fs::path far = dir / "far.ply";
+  {
+    std::ofstream f(far);
+    f << "ply\nformat ascii 1.0\nelement vertex 401\nproperty float x\nproperty float y\n"
+         "property float z\nend_header\n";
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 20; ++j)
+        f << i * 0.05 << ' ' << j * 0.05 << " 0\n";
+    f << "1e30 0 0\n";
+  }
+  const fs::path holes = dir / "h.json";
+  const CliRun r = run_cli("detect '" + far.string() + "' -o '" + holes.string() + "'", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("dropped 1 points with a NaN/Inf or out-of-range"), std::string::npos)
+      << r.err;
+  std::ifstream in(holes);
+  EXPECT_EQ(nlohmann::json::parse(in).at("points").get<int>(), 401);
+  const CliRun strict = run_cli("--nan-error info '" + far.string() + "'", dir);
+  EXPECT_EQ(strict.code, 2) << strict.err;
+  EXPECT_EQ(lines(strict.err), 1u) << strict.err;
+  EXPECT_NE(strict.err.find("point 400"), std::string::npos) << strict.err;
+}
+
 TEST(Cli, RefusesToOverwriteTheInput) {
   const auto dir = test::temp_dir("cli");
   const fs::path copy = dir / "in.ply";

@@ -70,6 +70,18 @@ TEST(CleanPointCloud, NonFiniteIsErrorWhenAsked) {
   }
 }
 
+TEST(CleanPointCloud, DropsCoordinatesBeyondTheUsableRange) {
+  ReadResult r = make({{0, 0, 0}, {1e30f, 0, 0}, {0, -2e18f, 0}, {1e18f, 0, 1}, {0, 1, 0}});
+  clean_point_cloud(r, {}, "a.ply");
+  EXPECT_EQ(r.cloud.source_index, (std::vector<std::int64_t>{0, 3, 4}));
+  EXPECT_EQ(r.diagnostics.dropped_nonfinite, 2u);
+  ASSERT_EQ(r.diagnostics.warnings.size(), 1u);
+  EXPECT_NE(r.diagnostics.warnings[0].find("out-of-range"), std::string::npos);
+  EXPECT_FALSE(is_usable_position(Vec3f(0, 0, kNaN)));
+  EXPECT_FALSE(is_usable_position(Vec3f(-kInf, 0, 0)));
+  EXPECT_TRUE(is_usable_position(Vec3f(-kMaxCoordinate, kMaxCoordinate, 0)));
+}
+
 TEST(CleanPointCloud, NoFinitePointIsAnError) {
   ReadResult r = make({{kNaN, 0, 0}});
   EXPECT_THROW(clean_point_cloud(r, {}, "a.ply"), InputError);

@@ -1,8 +1,11 @@
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "scanmend/core/error.h"
+#include "scanmend/core/point_cloud.h"
 #include "scanmend/spatial/kd_tree.h"
 #include "support/fixtures.h"
 
@@ -72,6 +75,15 @@ TEST(KdTree, SmallAndEmptyInputs) {
   std::vector<Vec3f> two{Vec3f(0, 0, 0), Vec3f(1, 0, 0)};
   KdTree small(two);
   EXPECT_EQ(small.knn(Vec3f::Zero(), 5, nn), 2u);
+}
+
+TEST(KdTree, RefusesPointsWhoseSquaredDistancesOverflow) {
+  std::vector<Vec3f> far{Vec3f(0, 0, 0), Vec3f(1e30f, 0, 0)};
+  EXPECT_THROW(KdTree{far}, PreconditionError);
+  std::vector<Vec3f> nan{Vec3f(0, 0, 0), Vec3f(0, std::numeric_limits<float>::quiet_NaN(), 0)};
+  EXPECT_THROW(KdTree{nan}, PreconditionError);
+  std::vector<Vec3f> edge{Vec3f(0, 0, 0), Vec3f(kMaxCoordinate, 0, 0)};
+  EXPECT_EQ(KdTree(edge).nearest(Vec3f(1e17f, 0, 0)).index, 0u);
 }
 
 }  // namespace

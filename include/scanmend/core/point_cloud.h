@@ -3,6 +3,7 @@
 // stages are free functions taking a PointCloud and an options struct.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -14,6 +15,20 @@
 #include "scanmend/core/types.h"
 
 namespace scanmend {
+
+/// Largest coordinate magnitude the stages accept. Beyond it squared distances overflow single
+/// precision (3 · (2 · 10¹⁸)² ≈ 1.2 · 10³⁷ < 3.4 · 10³⁸): a point at 10³⁰ among points in [0, 1]
+/// made every score of the outlier test infinite and the distance field index its bucket queue
+/// with an infinite distance. Such values are a scanner's sentinels or corrupt data, never a
+/// real position; the readers drop them as they drop NaN/Inf.
+inline constexpr float kMaxCoordinate = 1e18f;
+
+/// True when every coordinate of `p` is finite and within ±kMaxCoordinate.
+inline bool is_usable_position(const Vec3f& p) {
+  // Each comparison is false for NaN (Eigen's maxCoeff may skip a NaN).
+  return std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate &&
+         std::abs(p.z()) <= kMaxCoordinate;
+}
 
 /// Storage type of an extra per-point property, as PLY names them.
 enum class ScalarType : std::uint8_t {

@@ -13,7 +13,8 @@ namespace scanmend {
 /// @param[in,out] result  result.cloud as parsed: #P positions (file vertex order) with optional
 ///   per-point normals / colors / alpha / fields (each empty or #P long), triangles indexing
 ///   positions, and source_index empty (identity) or #P file vertex indices. On return:
-///   - points with a NaN/Inf coordinate are removed (counted in diagnostics.dropped_nonfinite);
+///   - points with a NaN/Inf coordinate or one beyond ±kMaxCoordinate are removed (counted in
+///     diagnostics.dropped_nonfinite);
 ///   - with options.merge_duplicates, a point whose 12 position bytes equal an earlier point's
 ///     is removed (the first occurrence is kept with its attributes; counted in
 ///     diagnostics.merged_duplicates). Bit identity, not float equality: 0.0 and -0.0 differ;
