@@ -15,6 +15,7 @@ scanmend_add_module(select
     select/parameterize_patch.cpp
     select/patch_signature.cpp
     select/polar_descriptor.cpp
+    select/candidate_patches.cpp
     select/rank_candidates.cpp
     select/coarse_cloud.cpp
     select/select_by_curve.cpp
