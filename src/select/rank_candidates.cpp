@@ -22,17 +22,17 @@
 
 namespace scanmend {
 
-using select_detail::kRotations;
-using select_detail::kStep;
 using select_detail::Evaluated;
-using select_detail::PatchCloud;
-using select_detail::PatchScratch;
-using select_detail::RotatedStats;
 using select_detail::grow_ball;
 using select_detail::hole_profile;
 using select_detail::keep_disc;
+using select_detail::kRotations;
+using select_detail::kStep;
 using select_detail::make_patch_cloud;
+using select_detail::PatchCloud;
+using select_detail::PatchScratch;
 using select_detail::rotated_stats;
+using select_detail::RotatedStats;
 
 Vec3f candidate_to_hole(const Vec3f& local, int rotation, bool mirrored) {
   const double t = double(((rotation % 24) + 24) % 24) * kStep;
