@@ -37,6 +37,8 @@ int run_info(const InfoArgs& args, Session& session) {
     DetectOptions options;
     options.progress = session.progress();
     holes = detect_holes(cloud, options);
+    for (const auto& w : holes->warnings)
+      session.warn(w);
   }
   session.end_stage();
 

@@ -82,6 +82,8 @@ HoleDetectionResult Session::holes_for(const PointCloud& cloud, const std::strin
     options.progress = progress_;
     HoleDetectionResult holes = detect_holes(cloud, options);
     end_stage();
+    for (const auto& w : holes.warnings)
+      warn(w);
     return holes;
   }
   begin_stage("read holes");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <numeric>
@@ -142,7 +143,22 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     hi = hi.cwiseMax(p);
   }
   float h = options.cell_size > 0 ? options.cell_size : options.cell_factor * spacing.median_kth;
-  if (options.cell_size <= 0) h = std::max(h, (hi - lo).maxCoeff() / float(options.max_grid_cells));
+  if (options.cell_size <= 0) {
+    const float capped = (hi - lo).maxCoeff() / float(options.max_grid_cells);
+    // A far-away cluster (a reflection, another object) or a very wide scene coarsens the
+    // field for every hole: say so rather than miss the narrow ones silently.
+    if (capped > 1.1f * h) {
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "the scan spans %.3g spacings, so the distance field's cell is %.3g times the "
+                    "sampling's (at most %d cells a side): holes narrower than a few cells may be "
+                    "missed; crop far-away points or pass --cell-size",
+                    double((hi - lo).maxCoeff() / spacing.median_kth), double(capped / h),
+                    options.max_grid_cells);
+      result.warnings.emplace_back(line);
+    }
+    h = std::max(h, capped);
+  }
   int band = options.max_band_cells;
   // A depth frame's enclosed holes are all found on its lattice (step 11), whatever their size:
   // the field need not reach the middle of its large ones (DetectOptions::frame_band_cells).

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include "scanmend/core/error.h"
 #include "scanmend/detect/detect_holes.h"
 #include "scanmend/io/ply.h"
 #include "scanmend/spatial/kd_tree.h"
@@ -100,6 +101,28 @@ TEST(DetectHoles, SphereWithTwoPunchedHoles) {
 
 TEST(DetectHoles, NoisySphereWithTwoPunchedHoles) {
   expect_sphere_holes(0.4f);
+}
+
+// A cluster far away (40 points, too many for the outlier test) stretches the field's box; the
+// cap on its cells then coarsens the cell for every hole, and the result says so. An explicit
+// cell that fine over that box is refused with a clear error instead of exhausting memory.
+TEST(DetectHoles, FarClusterThatCoarsensTheFieldIsReported) {
+  PointCloud sphere = test::sample_sphere(8000);
+  punch_ball_hole(sphere, Vec3f(1, 1, 1).normalized(), 0.25f);
+  const auto alone = detect_holes(sphere);
+  EXPECT_TRUE(alone.warnings.empty());
+  EXPECT_EQ(alone.holes.size(), 1u);
+  PointCloud far = sphere;
+  for (int i = 0; i < 40; ++i)
+    far.positions.emplace_back(Vec3f::Constant(2000.f) +
+                               0.01f * Vec3f(float(i % 4), float(i / 4 % 5), float(i / 20)));
+  const auto coarse = detect_holes(far);
+  ASSERT_EQ(coarse.warnings.size(), 1u);
+  EXPECT_NE(coarse.warnings[0].find("--cell-size"), std::string::npos) << coarse.warnings[0];
+  EXPECT_GT(coarse.cell_size, 10.f * alone.cell_size);
+  DetectOptions fine;
+  fine.cell_size = alone.cell_size;
+  EXPECT_THROW(detect_holes(far, fine), PreconditionError);
 }
 
 TEST(DetectHoles, TorusWithAPunchedHole) {

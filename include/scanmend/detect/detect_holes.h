@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "scanmend/core/point_cloud.h"
@@ -256,6 +257,8 @@ struct HoleDetectionResult {
   std::vector<Vec3f> oriented_normals;
   std::vector<char> boundary_flags;  ///< #P 1 for points passing the open-fan test
   DetectDiagnostics diagnostics;
+  /// One line each, for the CLI to print: e.g. a field coarsened by the scan's extent.
+  std::vector<std::string> warnings;
 };
 
 /// Detects the holes of `cloud` (positions only are read; #P ≥ 1).
