@@ -90,8 +90,7 @@ SparseGrid::SparseGrid(std::span<const Vec3f> points, float cell_size, int band_
   // it, 35 times what detect_holes' default cap of 1024 cells a side needs.
   SCANMEND_CHECK(block_count() <= (std::size_t(1) << 26),
                  "SparseGrid: cell size too small for the extent (" + std::to_string(dims[0]) +
-                     " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]) +
-                     " cells)");
+                     " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + " cells)");
   // Blocks holding samples, dilated by the band; stored in directory order (deterministic).
   std::vector<char> mask(block_count(), 0);
   for (const Vec3f& p : points) {
