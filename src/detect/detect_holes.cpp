@@ -76,6 +76,9 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     oo.graph_k = std::max<std::size_t>(16, options.boundary_k);
     oo.remove = options.remove_outliers;
     oo.neighbor_ratio = options.outlier_neighbor_ratio;
+    // A detached cluster harms the field only by widening its box past max_grid_cells cells.
+    if (options.remove_detached_clusters && options.cell_size <= 0)
+      oo.detached_extent_spacings = float(options.max_grid_cells) * options.cell_factor;
     detail::remove_outliers_keeping_graph(cloud.positions, oo, pts, tree_ptr, graph, kept);
   }
   diag.outliers = n_input - kept.size();

@@ -4,12 +4,85 @@
 #include <cmath>
 #include <numeric>
 
+#include <Eigen/Geometry>
+
+#include "scanmend/core/disjoint_sets.h"
 #include "scanmend/core/error.h"
 #include "scanmend/geometry/remove_outliers.h"
 
 #include "sparse_grid.h"
 
 namespace scanmend::detail {
+
+namespace {
+
+// Clusters far from the scan (a reflection, a floater, a second object metres away) are too
+// many points for the statistical test, whose 16 neighbours lie inside them, but they stretch
+// the distance field's box, and its cell with it (DetectOptions::max_grid_cells). A cluster —
+// a connected component of the kNN graph among the points not yet dropped — is detached when
+// the components larger than it hold 99 % of the points, and the gap between its bounding box
+// and theirs exceeds their box's longest side. Such clusters are dropped with the outliers.
+void drop_detached_clusters(std::span<const Vec3f> positions, const KnnGraph& graph,
+                            std::vector<char>& dropped) {
+  const std::size_t n = positions.size();
+  DisjointSets sets(n);
+  for (Index i = 0; i < n; ++i) {
+    if (dropped[i]) continue;
+    for (const Index q : graph.neighbors(i))
+      if (!dropped[q]) sets.unite(i, q);
+  }
+  struct Component {
+    std::size_t size = 0;
+    Eigen::AlignedBox3f box;
+    Index root = 0;
+  };
+  std::vector<Index> slot(n, kNoPoint);
+  std::vector<Component> comps;
+  std::size_t live = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (dropped[i]) continue;
+    ++live;
+    const Index r = sets.find(i);
+    if (slot[r] == kNoPoint) {
+      slot[r] = Index(comps.size());
+      comps.push_back({0, {}, r});
+    }
+    Component& c = comps[slot[r]];
+    ++c.size;
+    c.box.extend(positions[i]);
+  }
+  if (comps.size() < 2) return;
+  // Largest first (ties by root: the order does not depend on the threads that built the graph).
+  std::vector<std::size_t> order(comps.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return comps[a].size != comps[b].size ? comps[a].size > comps[b].size
+                                          : comps[a].root < comps[b].root;
+  });
+  Eigen::AlignedBox3f body;
+  std::size_t in_body = 0, first_small = order.size();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (double(in_body) >= 0.99 * double(live)) {
+      first_small = k;
+      break;
+    }
+    body.extend(comps[order[k]].box);
+    in_body += comps[order[k]].size;
+  }
+  const float reach = body.sizes().maxCoeff();
+  std::vector<char> detached(comps.size(), 0);
+  bool any = false;
+  for (std::size_t k = first_small; k < order.size(); ++k) {
+    const Eigen::AlignedBox3f& b = comps[order[k]].box;
+    const Vec3f gap = (body.min() - b.max()).cwiseMax(b.min() - body.max()).cwiseMax(0.f);
+    if (gap.norm() > reach) detached[order[k]] = any = 1;
+  }
+  if (!any) return;
+  for (Index i = 0; i < n; ++i)
+    if (!dropped[i] && detached[slot[sets.find(i)]]) dropped[i] = 1;
+}
+
+}  // namespace
 
 void remove_outliers_keeping_graph(std::span<const Vec3f> positions, const OutlierOptions& options,
                                    std::vector<Vec3f>& pts, std::unique_ptr<KdTree>& tree_ptr,
@@ -20,7 +93,7 @@ void remove_outliers_keeping_graph(std::span<const Vec3f> positions, const Outli
   pts.assign(positions.begin(), positions.end());
   tree_ptr = std::make_unique<KdTree>(pts);
   graph = build_knn_graph(*tree_ptr, options.graph_k);
-  kept.clear();
+  std::vector<char> dropped(n_input, 0);
   if (options.remove && n_input > 32 && graph.k >= 16) {
     // Statistical outlier removal (k = 16, 3 σ, as remove_statistical_outliers computes it, from
     // the shared graph). On evenly sampled surfaces σ is tiny, and the points of a hole's rim
@@ -42,12 +115,21 @@ void remove_outliers_keeping_graph(std::span<const Vec3f> positions, const Outli
           around += score[q];
         outlier = score[i] > double(options.neighbor_ratio) * around / 16.0;
       }
-      if (!outlier) kept.push_back(i);
+      dropped[i] = outlier;
     }
-  } else {
-    kept.resize(n_input);
-    std::iota(kept.begin(), kept.end(), Index(0));
+    if (options.detached_extent_spacings > 0) {
+      // Only a box wider than the field resolves coarsens it: otherwise a cluster does no harm.
+      Eigen::AlignedBox3f box;
+      for (const Vec3f& p : positions)
+        box.extend(p);
+      const float spacing = estimate_spacing(graph).median_kth;
+      if (spacing > 0 && box.sizes().maxCoeff() > options.detached_extent_spacings * spacing)
+        drop_detached_clusters(positions, graph, dropped);
+    }
   }
+  kept.clear();
+  for (Index i = 0; i < n_input; ++i)
+    if (!dropped[i]) kept.push_back(i);
   if (kept.size() < n_input) {
     // Rebuild the tree on the kept points, but keep the graph: a row none of whose neighbours
     // was dropped is the same row among the kept points (renumbered: the renumbering keeps the

@@ -19,6 +19,9 @@ struct OutlierOptions {
   std::size_t graph_k = 16;  ///< neighbours of the shared graph (at least 16: the score's k)
   bool remove = true;        ///< statistical outlier removal (k = 16, 3 σ, and > 2 × the mean)
   float neighbor_ratio = 0;  ///< DetectOptions::outlier_neighbor_ratio (0: no such test)
+  /// Also drop clusters detached from the scan (DetectOptions::remove_detached_clusters) when
+  /// the points' box is wider than this many spacings (median 6th-neighbour distances; 0: never).
+  float detached_extent_spacings = 0;
 };
 
 /// Builds the kNN graph of `positions`, drops the outliers and renumbers the graph onto the kept

@@ -103,26 +103,40 @@ TEST(DetectHoles, NoisySphereWithTwoPunchedHoles) {
   expect_sphere_holes(0.4f);
 }
 
-// A cluster far away (40 points, too many for the outlier test) stretches the field's box; the
-// cap on its cells then coarsens the cell for every hole, and the result says so. An explicit
-// cell that fine over that box is refused with a clear error instead of exhausting memory.
-TEST(DetectHoles, FarClusterThatCoarsensTheFieldIsReported) {
+// 40 points in a tight clump at `at`: too many for the statistical outlier test.
+void add_clump(PointCloud& cloud, const Vec3f& at) {
+  for (int i = 0; i < 40; ++i)
+    cloud.positions.emplace_back(at + 0.01f * Vec3f(float(i % 4), float(i / 4 % 5), float(i / 20)));
+}
+
+// A cluster far away stretches the field's box; the cap on its cells would coarsen the cell for
+// every hole. It is dropped as detached (a clump near the surface is kept); with that off the
+// result warns, and an explicit cell that fine over the box is refused with a clear error
+// instead of exhausting memory.
+TEST(DetectHoles, FarClusterIsDroppedOrReported) {
   PointCloud sphere = test::sample_sphere(8000);
   punch_ball_hole(sphere, Vec3f(1, 1, 1).normalized(), 0.25f);
   const auto alone = detect_holes(sphere);
   EXPECT_TRUE(alone.warnings.empty());
-  EXPECT_EQ(alone.holes.size(), 1u);
+  ASSERT_EQ(alone.holes.size(), 1u);
   PointCloud far = sphere;
-  for (int i = 0; i < 40; ++i)
-    far.positions.emplace_back(Vec3f::Constant(2000.f) +
-                               0.01f * Vec3f(float(i % 4), float(i / 4 % 5), float(i / 20)));
-  const auto coarse = detect_holes(far);
+  add_clump(far, Vec3f(0, 0, 1.6f));  // 0.6 from the sphere: part of the scene
+  add_clump(far, Vec3f::Constant(2000.f));
+  const auto dropped = detect_holes(far);
+  EXPECT_TRUE(dropped.warnings.empty());
+  EXPECT_EQ(dropped.diagnostics.outliers, alone.diagnostics.outliers + 40);
+  EXPECT_NEAR(dropped.cell_size, alone.cell_size, 0.01f * alone.cell_size);  // the clump's spacing
+  ASSERT_EQ(dropped.holes.size(), 1u);
+  EXPECT_EQ(dropped.holes[0].boundary, alone.holes[0].boundary);
+
+  DetectOptions keep;
+  keep.remove_detached_clusters = false;
+  const auto coarse = detect_holes(far, keep);
   ASSERT_EQ(coarse.warnings.size(), 1u);
   EXPECT_NE(coarse.warnings[0].find("--cell-size"), std::string::npos) << coarse.warnings[0];
   EXPECT_GT(coarse.cell_size, 10.f * alone.cell_size);
-  DetectOptions fine;
-  fine.cell_size = alone.cell_size;
-  EXPECT_THROW(detect_holes(far, fine), PreconditionError);
+  keep.cell_size = alone.cell_size;
+  EXPECT_THROW(detect_holes(far, keep), PreconditionError);
 }
 
 TEST(DetectHoles, TorusWithAPunchedHole) {

@@ -189,6 +189,12 @@ struct DetectOptions {
   /// (docs/detect.md: punched recall 0.583 / 0.667 → 0.833 / 0.833); it keeps the Kinect frame's
   /// flying pixels, which come in streaks.
   float outlier_neighbor_ratio = 2.0f;
+  /// With remove_outliers and an automatic cell, also drop clusters detached from the scan when
+  /// the points' box is wider than max_grid_cells cells: connected components of the kNN graph
+  /// outside the largest ones (which hold 99 % of the points) whose bounding box lies farther
+  /// from theirs than their box's longest side. Too many points for the statistical test, they
+  /// would stretch the field's box and coarsen its cell for every hole (docs/detect.md, step 1).
+  bool remove_detached_clusters = true;
   ProgressCallback progress;  ///< stages "spacing", "boundary test", "distance field", "flood"
 };
 
