@@ -19,6 +19,10 @@ SelectContext CoarseCloud::context() const {
   return c;
 }
 
+namespace {
+constexpr float kMaxVoxel = float(1 << 20);  // voxel coordinates are capped here
+}  // namespace
+
 CoarseCloud coarsen_for_selection(const PointCloud& cloud, const SelectContext& ctx, float cell) {
   SCANMEND_CHECK(cell > 0, "coarsen_for_selection: cell must be positive");
   SCANMEND_CHECK(cloud.has_normals(), "coarsen_for_selection needs normals");
@@ -31,7 +35,9 @@ CoarseCloud coarsen_for_selection(const PointCloud& cloud, const SelectContext& 
   std::unordered_map<std::uint64_t, Best> cells;
   std::vector<std::uint64_t> key_of(n);
   for (Index i = 0; i < n; ++i) {
-    const Eigen::Array3f g = (cloud.positions[i] - box.min()).array() / cell;
+    // Capped so that the cast stays defined for points millions of cells away (they share the
+    // last cells then; the keys keep 20 bits an axis anyway).
+    const Eigen::Array3f g = ((cloud.positions[i] - box.min()).array() / cell).min(kMaxVoxel);
     const Eigen::Array3i gi = g.floor().cast<int>();
     const Vec3f& nr = cloud.normals[i];
     int axis = 0;

@@ -56,6 +56,8 @@ Eigen::Matrix4f candidate_transform(const Candidate& candidate, const LocalFrame
 
 namespace {
 
+constexpr float kMaxVoxel = float(1 << 20);  // voxel coordinates are capped here
+
 // The hole's side of a ranking: what every candidate is compared with.
 struct HoleSide {
   float big_r = 0;   // the context radius R
@@ -210,7 +212,8 @@ class CandidateSearch {
     std::unordered_map<std::uint64_t, Best> voxels;
     for (Index i : points) {
       if (!eligible(i)) continue;
-      const Eigen::Array3f g = (pos_[i] - box_.min()).array() / c;
+      // Capped as in coarse_cloud.cpp: the cast stays defined for points far away.
+      const Eigen::Array3f g = ((pos_[i] - box_.min()).array() / c).min(kMaxVoxel);
       const Eigen::Array3i gi = g.floor().cast<int>();
       const std::uint64_t key =
           (std::uint64_t(gi.x()) << 42) ^ (std::uint64_t(gi.y()) << 21) ^ std::uint64_t(gi.z());
