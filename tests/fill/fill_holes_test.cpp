@@ -393,6 +393,23 @@ TEST(FillHoles, SmoothFillOnSphereCapStaysOnTheSphere) {
   EXPECT_EQ(r.holes[0].method, FillMethod::Smooth);
 }
 
+// A clump of 40 points 1e17 away (its voxel coordinates ~1e18 cells) neither breaks the
+// candidate cover nor the fill: the cap is filled by a copy and stays on the sphere.
+TEST(FillHoles, FarClusterLeavesTheFillOnTheSurface) {
+  Punched p = test::sphere_cap_scene();
+  for (int i = 0; i < 40; ++i)
+    p.cloud.positions.push_back(Vec3f::Constant(1e17f) +
+                                1e15f * Vec3f(float(i % 4), float(i / 4 % 5), float(i / 20)));
+  const FillResult r = fill_holes(p.cloud, p.holes, {});
+  ASSERT_GT(r.added.size(), 30u);
+  EXPECT_EQ(r.holes[0].method, FillMethod::Context) << r.holes[0].reason;
+  const float spacing = std::sqrt(4 * std::numbers::pi_v<float> / 6000);
+  double sum = 0;
+  for (const Vec3f& q : r.added.positions)
+    sum += std::abs(q.norm() - 1.f);
+  EXPECT_LT(sum / r.added.size(), 0.1 * spacing);
+}
+
 TEST(FillHoles, OutputKeepsInputPointsFirstAndUnchanged) {
   PointCloud cloud = test::sample_height_field(60, 60, 1.f, relief);
   for (const Vec3f& q : cloud.positions)
