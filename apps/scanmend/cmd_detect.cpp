@@ -81,7 +81,8 @@ Handler add_detect_command(CLI::App& app, Session& session) {
   sub->add_option("--fan-angle", o.fan_angle_deg,
                   "Open-fan threshold in degrees for boundary points")
       ->check(CLI::Range(30.0f, 330.0f));
-  sub->add_flag("--keep-outliers", args->keep_outliers, "Skip statistical outlier removal");
+  sub->add_flag("--keep-outliers", args->keep_outliers,
+                "Skip outlier removal (isolated points and clusters far from the scan)");
   sub->add_flag("--no-range-image", args->no_range_image,
                 "Do not look for holes in the pixel lattice of a single-view depth frame");
   return [args, &session] { return run_detect(*args, session); };
