@@ -83,15 +83,21 @@ std::vector<Vec3f> triangle_normals(const PointCloud& cloud) {
 struct PixelRange {
   int x0, x1, y0, y1;
 };
+// A float clamped to [lo, hi] before it becomes an int: a point next to the camera plane
+// projects millions of pixels away, where the cast itself would be undefined.
+int clamped_int(float v, int lo, int hi) {
+  return int(std::clamp(v, float(lo), float(hi)));
+}
+
 PixelRange disc_pixels(const Splat& s, int width, int row0, int row1) {
-  return {std::max(0, int(std::ceil(s.x - s.r - 0.5f))),
-          std::min(width - 1, int(std::floor(s.x + s.r - 0.5f))),
-          std::max(row0, int(std::ceil(s.y - s.r - 0.5f))),
-          std::min(row1 - 1, int(std::floor(s.y + s.r - 0.5f)))};
+  return {clamped_int(std::ceil(s.x - s.r - 0.5f), 0, width),
+          clamped_int(std::floor(s.x + s.r - 0.5f), -1, width - 1),
+          clamped_int(std::ceil(s.y - s.r - 0.5f), row0, row1),
+          clamped_int(std::floor(s.y + s.r - 0.5f), row0 - 1, row1 - 1)};
 }
 
 int band_of(float y, int bands) {
-  return std::clamp(int(std::floor(y / float(kBandRows))), 0, bands - 1);
+  return clamped_int(std::floor(y / float(kBandRows)), 0, bands - 1);
 }
 
 // Bins splats with r > 0 by the bands their discs touch. Returns, per band, the start of its
@@ -419,8 +425,8 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
     for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) {
       const Splat& s = splats[i];
       if (s.r <= 0) continue;
-      const int cx = int(std::floor(s.x)), cy = int(std::floor(s.y));
-      if (cx < 0 || cy < 0 || cx >= width || cy >= height) continue;
+      if (!(s.x >= 0 && s.y >= 0 && s.x < float(width) && s.y < float(height))) continue;
+      const int cx = std::min(width - 1, int(s.x)), cy = std::min(height - 1, int(s.y));
       if (s.z > zbuf[std::size_t(cy) * width + cx] + tolerance) continue;
       const float nz = normals[i].dot(cam.forward);
       facing += nz < 0 ? 1 : 0;
@@ -478,7 +484,7 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
         fixed_px > 0 ? fixed_px : world_radius * cam.project(cam.look_at).pixels_per_unit;
     // 1.5 radii a side bridges gaps between splats (< 1 radius) but not holes in the scan
     // wider than about 3.6 spacings.
-    const int reach = std::clamp(int(std::ceil(1.5f * r_px)), 2, kMaxGapReach);
+    const int reach = clamped_int(std::ceil(1.5f * r_px), 2, kMaxGapReach);
     result.filled_pixels = fill_gaps(zbuf, acc, width, height, reach, tolerance);
   }
 
@@ -493,7 +499,7 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
   }
   const float typical_r =
       fixed_px > 0 ? fixed_px : world_radius * cam.project(cam.look_at).pixels_per_unit;
-  const int depth_step = std::clamp(int(std::lround(typical_r)), 1, 4);
+  const int depth_step = clamped_int(std::round(typical_r), 1, 4);
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
@@ -533,8 +539,8 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
         if (m.x + m.r < 0 || m.x - m.r > float(width) || m.y + m.r < 0 || m.y - m.r > float(height))
           continue;
         if (!h.on_top) {
-          const int cx = int(std::floor(p.x)), cy = int(std::floor(p.y));
-          if (cx >= 0 && cy >= 0 && cx < width && cy < height) {
+          if (p.x >= 0 && p.y >= 0 && p.x < float(width) && p.y < float(height)) {
+            const int cx = std::min(width - 1, int(p.x)), cy = std::min(height - 1, int(p.y));
             // A rim point lies on the surface; the nearest tangent plane at its pixel may be up
             // to a splat radius times the steepest slope nearer.
             const float slack = tolerance + world_radius / kMinFacing;
