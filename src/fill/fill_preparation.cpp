@@ -175,6 +175,7 @@ const Hole& FillPreparation::hole(int hole_id) const {
 std::shared_ptr<const FillPreparation> prepare_fill(const PointCloud& cloud,
                                                     const HoleDetectionResult& holes,
                                                     const FillOptions& options) {
+  cloud.validate();  // every per-point array is read, at the cloud's indices
   ProgressReporter progress(options.progress, "fill prepare", 1);
   auto impl = std::make_unique<FillPreparation::Impl>();
   build_shared(cloud, holes, *impl);

@@ -479,6 +479,7 @@ CandidateRanking rank_on(const PointCloud& cloud, const SelectContext& ctx, cons
 
 CandidateRanking rank_candidates(const PointCloud& cloud, const SelectContext& ctx,
                                  const HoleRegion& hole, const CandidateOptions& options) {
+  cloud.validate();
   SCANMEND_CHECK(ctx.tree && ctx.tree->size() == cloud.size(),
                  "rank_candidates needs a kd-tree of the cloud");
   SCANMEND_CHECK(hole.radius > 0, "hole radius must be positive");

@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include "fill_scenes.h"
+#include "scanmend/core/error.h"
 #include "scanmend/fill/smooth_fill.h"
 #include "scanmend/spatial/kd_tree.h"
 #include "scanmend/spatial/spacing.h"
@@ -397,9 +398,11 @@ TEST(FillHoles, SmoothFillOnSphereCapStaysOnTheSphere) {
 // candidate cover nor the fill: the cap is filled by a copy and stays on the sphere.
 TEST(FillHoles, FarClusterLeavesTheFillOnTheSurface) {
   Punched p = test::sphere_cap_scene();
+  PointCloud clump;
   for (int i = 0; i < 40; ++i)
-    p.cloud.positions.push_back(Vec3f::Constant(1e17f) +
-                                1e15f * Vec3f(float(i % 4), float(i / 4 % 5), float(i / 20)));
+    clump.positions.push_back(Vec3f::Constant(1e17f) +
+                              1e15f * Vec3f(float(i % 4), float(i / 4 % 5), float(i / 20)));
+  append_points(p.cloud, clump);  // normal 0 for the clump, as a merged scan would carry it
   const FillResult r = fill_holes(p.cloud, p.holes, {});
   ASSERT_GT(r.added.size(), 30u);
   EXPECT_EQ(r.holes[0].method, FillMethod::Context) << r.holes[0].reason;
@@ -408,6 +411,15 @@ TEST(FillHoles, FarClusterLeavesTheFillOnTheSurface) {
   for (const Vec3f& q : r.added.positions)
     sum += std::abs(q.norm() - 1.f);
   EXPECT_LT(sum / r.added.size(), 0.1 * spacing);
+}
+
+// Per-point arrays that disagree with the positions are a broken precondition, not a read past
+// their end (it was one: the far-clump test above once appended positions alone).
+TEST(FillHoles, InconsistentCloudIsRejected) {
+  Punched p = test::sphere_cap_scene();
+  ASSERT_TRUE(p.cloud.has_normals());
+  p.cloud.positions.push_back(Vec3f(0, 0, -2));
+  EXPECT_THROW(fill_holes(p.cloud, p.holes, {}), PreconditionError);
 }
 
 TEST(FillHoles, OutputKeepsInputPointsFirstAndUnchanged) {
