@@ -87,7 +87,7 @@ SparseGrid::SparseGrid(std::span<const Vec3f> points, float cell_size, int band_
     dims[a] = bdims[a] * kBlockSide;
   }
   // The block directory is dense (one slot per block of the box): 2^26 blocks hold 320 MB of
-  // it, 35 times what detect_holes' default cap of 1024 cells a side needs.
+  // it, 32 times the 2^21 that detect_holes' default cap of 1024 cells a side allows.
   SCANMEND_CHECK(block_count() <= (std::size_t(1) << 26),
                  "SparseGrid: cell size too small for the extent (" + std::to_string(dims[0]) +
                      " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + " cells)");

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "scanmend/core/error.h"
+#include "scanmend/core/point_cloud.h"
 
 namespace scanmend {
 namespace {
@@ -63,7 +64,7 @@ Camera make_camera(std::span<const Vec3f> positions, const ViewOptions& options,
 
   Eigen::AlignedBox3f box;
   for (const Vec3f& p : positions)
-    if (p.allFinite()) box.extend(p);
+    if (is_usable_position(p)) box.extend(p);
   const Vec3f center = box.isEmpty() ? Vec3f(Vec3f::Zero()) : Vec3f(box.center());
   const Vec3f look_at = options.look_at.value_or(center);
   cam.look_at = look_at;
@@ -74,7 +75,7 @@ Camera make_camera(std::span<const Vec3f> positions, const ViewOptions& options,
     float radius = options.view_radius.value_or(0.0f);
     if (!options.view_radius) {
       for (const Vec3f& p : positions)
-        if (p.allFinite()) radius = std::max(radius, (p - look_at).norm());
+        if (is_usable_position(p)) radius = std::max(radius, (p - look_at).norm());
       if (radius <= 0) radius = 1.0f;
     }
     const float half_fov = 0.5f * radians(options.fov_deg);
@@ -93,7 +94,7 @@ Camera make_camera(std::span<const Vec3f> positions, const ViewOptions& options,
   // Frame the projected extent of the points; its centre becomes the picture centre.
   float lo_x = std::numeric_limits<float>::max(), hi_x = -lo_x, lo_y = lo_x, hi_y = -lo_x;
   for (const Vec3f& p : positions) {
-    if (!p.allFinite()) continue;
+    if (!is_usable_position(p)) continue;
     const Vec3f d = p - look_at;
     const float x = d.dot(cam.right), y = d.dot(cam.up);
     lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);

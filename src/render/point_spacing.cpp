@@ -34,7 +34,7 @@ CloudSample sample_cloud(std::span<const Vec3f> positions, std::span<const Vec3f
   std::vector<Index> ids;
   double keep = n > kMaxSubsample ? double(kMaxSubsample) / double(n) : 1.0;
   for (std::size_t i = 0; i < n; ++i)
-    if ((keep == 1.0 || unit_hash(i) < keep) && positions[i].allFinite()) {
+    if ((keep == 1.0 || unit_hash(i) < keep) && is_usable_position(positions[i])) {
       sample.push_back(positions[i]);
       ids.push_back(Index(i));
     }

@@ -315,7 +315,7 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) {
     const ScreenPoint p = cam.project(cloud.positions[i]);
     Splat s{p.x, p.y, p.depth, 0};
-    if (!cloud.positions[i].allFinite()) {
+    if (!is_usable_position(cloud.positions[i])) {
       ++nonfinite;
       splats[i] = s;
       continue;
@@ -348,7 +348,7 @@ RenderResult render_points(const PointCloud& cloud, const RenderOptions& o) {
     }
     splats[i] = s;
   }
-  // Gap filling alone keeps huge clouds fast; a kd-tree needs finite points.
+  // Gap filling alone keeps huge clouds fast; a kd-tree needs usable points (is_usable_position).
   if (adapting > kMaxAdaptive || nonfinite > 0) adapting = 0;
   if (adapting > 0) {
     // The local spacing, from the 16 nearest neighbours as in estimate_point_spacing, grows the

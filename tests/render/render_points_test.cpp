@@ -403,9 +403,11 @@ TEST(RenderPoints, GapFillingClosesSplatGapsButNotRealHoles) {
 TEST(RenderPoints, NonFinitePointsAreSkipped) {
   PointCloud sphere = test::sample_sphere(5000);
   RenderOptions o = small(96, 96);
-  o.adaptive_radius = false;  // needs a kd-tree over finite points, so it is off with NaNs
+  o.adaptive_radius = false;  // needs a kd-tree over usable points, so it is off with NaNs
   const RenderResult clean = render_points(sphere, o);
   sphere.positions.push_back(Vec3f(std::nanf(""), 0, 0));
+  sphere.normals.push_back(Vec3f(0, 0, 1));
+  sphere.positions.push_back(Vec3f(0, 1e30f, 0));  // beyond kMaxCoordinate: skipped alike
   sphere.normals.push_back(Vec3f(0, 0, 1));
   o.adaptive_radius = true;
   const RenderResult dirty = render_points(sphere, o);
