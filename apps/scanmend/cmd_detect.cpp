@@ -27,8 +27,7 @@ int run_detect(DetectArgs& args, Session& session) {
 
   session.begin_stage("detect");
   const HoleDetectionResult result = detect_holes(read.cloud, args.options);
-  for (const auto& w : result.warnings)
-    session.warn(w);
+  session.warn(result.warnings);
   session.begin_stage("write");
   write_file_atomically(args.output, holes_to_json(result, read.cloud));
   if (!args.marked.empty()) {

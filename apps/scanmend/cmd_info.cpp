@@ -37,8 +37,7 @@ int run_info(const InfoArgs& args, Session& session) {
     DetectOptions options;
     options.progress = session.progress();
     holes = detect_holes(cloud, options);
-    for (const auto& w : holes->warnings)
-      session.warn(w);
+    session.warn(holes->warnings);
   }
   session.end_stage();
 

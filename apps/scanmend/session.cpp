@@ -46,6 +46,11 @@ void Session::warn(const std::string& message) const {
   std::cerr << "scanmend: warning: " << message << '\n';
 }
 
+void Session::warn(const std::vector<std::string>& messages) const {
+  for (const auto& m : messages)
+    warn(m);
+}
+
 void Session::begin_stage(std::string name) {
   if (!open_stage_.empty()) end_stage();
   open_stage_ = std::move(name);
@@ -70,8 +75,7 @@ ReadResult Session::read_input(const std::filesystem::path& path) {
   ReadResult result = read_point_cloud(path, ro);
   end_stage();
   // The readers name the file in each warning (including the dropped and merged counts).
-  for (const auto& w : result.diagnostics.warnings)
-    warn(w);
+  warn(result.diagnostics.warnings);
   return result;
 }
 
@@ -82,8 +86,7 @@ HoleDetectionResult Session::holes_for(const PointCloud& cloud, const std::strin
     options.progress = progress_;
     HoleDetectionResult holes = detect_holes(cloud, options);
     end_stage();
-    for (const auto& w : holes.warnings)
-      warn(w);
+    warn(holes.warnings);
     return holes;
   }
   begin_stage("read holes");

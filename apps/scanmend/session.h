@@ -41,6 +41,8 @@ class Session {
   /// A message on stderr unless --quiet (warnings always go through warn()).
   void info(const std::string& message) const;
   void warn(const std::string& message) const;
+  /// Each line of a library result's warnings (reader diagnostics, detection).
+  void warn(const std::vector<std::string>& messages) const;
 
   /// Times one stage for --stats: begin_stage("read") ... end_stage().
   void begin_stage(std::string name);

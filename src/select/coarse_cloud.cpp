@@ -6,6 +6,8 @@
 
 #include "scanmend/core/error.h"
 
+#include "voxel.h"
+
 namespace scanmend {
 
 SelectContext CoarseCloud::context() const {
@@ -19,10 +21,6 @@ SelectContext CoarseCloud::context() const {
   return c;
 }
 
-namespace {
-constexpr float kMaxVoxel = float(1 << 20);  // voxel coordinates are capped here
-}  // namespace
-
 CoarseCloud coarsen_for_selection(const PointCloud& cloud, const SelectContext& ctx, float cell) {
   SCANMEND_CHECK(cell > 0, "coarsen_for_selection: cell must be positive");
   SCANMEND_CHECK(cloud.has_normals(), "coarsen_for_selection needs normals");
@@ -35,10 +33,8 @@ CoarseCloud coarsen_for_selection(const PointCloud& cloud, const SelectContext& 
   std::unordered_map<std::uint64_t, Best> cells;
   std::vector<std::uint64_t> key_of(n);
   for (Index i = 0; i < n; ++i) {
-    // Capped so that the cast stays defined for points millions of cells away (they share the
-    // last cells then; the keys keep 20 bits an axis anyway).
-    const Eigen::Array3f g = ((cloud.positions[i] - box.min()).array() / cell).min(kMaxVoxel);
-    const Eigen::Array3i gi = g.floor().cast<int>();
+    const select_detail::Voxel v = select_detail::voxel_of(cloud.positions[i], box.min(), cell);
+    const Eigen::Array3i& gi = v.cell;
     const Vec3f& nr = cloud.normals[i];
     int axis = 0;
     nr.cwiseAbs().maxCoeff(&axis);
@@ -47,9 +43,8 @@ CoarseCloud coarsen_for_selection(const PointCloud& cloud, const SelectContext& 
                               (std::uint64_t(gi.y() & 0xfffff) << 23) |
                               (std::uint64_t(gi.z() & 0xfffff) << 3) | side;
     key_of[i] = key;
-    const float d2 = (g - gi.cast<float>() - 0.5f).matrix().squaredNorm();
-    auto [it, inserted] = cells.try_emplace(key, Best{d2, i});
-    if (!inserted && d2 < it->second.d2) it->second = {d2, i};
+    auto [it, inserted] = cells.try_emplace(key, Best{v.d2, i});
+    if (!inserted && v.d2 < it->second.d2) it->second = {v.d2, i};
   }
   CoarseCloud c;
   c.cell = cell;

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "candidate_patches.h"
+#include "voxel.h"
 
 #include "scanmend/core/error.h"
 #include "scanmend/select/coarse_cloud.h"
@@ -55,8 +56,6 @@ Eigen::Matrix4f candidate_transform(const Candidate& candidate, const LocalFrame
 }
 
 namespace {
-
-constexpr float kMaxVoxel = float(1 << 20);  // voxel coordinates are capped here
 
 // The hole's side of a ranking: what every candidate is compared with.
 struct HoleSide {
@@ -212,14 +211,11 @@ class CandidateSearch {
     std::unordered_map<std::uint64_t, Best> voxels;
     for (Index i : points) {
       if (!eligible(i)) continue;
-      // Capped as in coarse_cloud.cpp: the cast stays defined for points far away.
-      const Eigen::Array3f g = ((pos_[i] - box_.min()).array() / c).min(kMaxVoxel);
-      const Eigen::Array3i gi = g.floor().cast<int>();
-      const std::uint64_t key =
-          (std::uint64_t(gi.x()) << 42) ^ (std::uint64_t(gi.y()) << 21) ^ std::uint64_t(gi.z());
-      const float d2 = (g - gi.cast<float>() - 0.5f).matrix().squaredNorm();
-      auto [it, inserted] = voxels.try_emplace(key, Best{d2, i});
-      if (!inserted && d2 < it->second.d2) it->second = {d2, i};
+      const select_detail::Voxel v = select_detail::voxel_of(pos_[i], box_.min(), c);
+      const std::uint64_t key = (std::uint64_t(v.cell.x()) << 42) ^
+                                (std::uint64_t(v.cell.y()) << 21) ^ std::uint64_t(v.cell.z());
+      auto [it, inserted] = voxels.try_emplace(key, Best{v.d2, i});
+      if (!inserted && v.d2 < it->second.d2) it->second = {v.d2, i};
     }
     std::vector<Index> kept;
     kept.reserve(voxels.size());
