@@ -172,6 +172,10 @@ Handler add_fill_command(CLI::App& app, Session& session) {
          "--min-band-fitness", o.min_band_fitness,
          "Below this share of a copy's rim band meeting the hole's, fill smoothly (0: off)")
       ->check(CLI::Range(0.0f, 1.0f));
+  sub->add_option(
+         "--max-warp-roughening", o.max_warp_roughening,
+         "Above this roughening of a copy by its warp onto the rim, fill smoothly (0: off)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--cover-factor", o.candidates.cover_factor,
                   "Candidate centres about this x hole radius apart")
       ->check(CLI::PositiveNumber);

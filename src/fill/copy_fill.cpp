@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 
@@ -117,6 +118,36 @@ void feather_into_rim(const HoleSetup& h, float width, std::vector<SampleValue>&
 
 constexpr int kBandSectors = 24, kMinBandSectors = 18;
 
+constexpr std::size_t kRoughnessQueries = 512;
+// Roughness below this many spacings is a plane to float precision (a synthetic flat copy): the
+// warp's is compared with at least this, so that its rounding is no large ratio.
+constexpr float kMinRoughnessSpacings = 0.01f;
+
+/// How many times as rough the copied points are after the warp (`after`) as before it
+/// (`before`, the rigidly placed copy), at its interior points (not in `band_idx`, increasing):
+/// quadric_roughness, each set among its own points. A rigid motion keeps a copy's roughness,
+/// and a displacement that bends it smoothly (a dome, a tilt) stays within the quadrics' reach;
+/// one that swings within a few spacings does not (docs/fill.md "Session 16: warps that crumple
+/// the copy").
+double warp_roughening(std::span<const Vec3f> before, std::span<const Vec3f> after,
+                       std::span<const Index> band_idx, float spacing) {
+  std::vector<Vec3f> queries_before, queries_after;
+  const std::size_t stride = subsample_stride(before.size() - band_idx.size(), kRoughnessQueries);
+  for (std::size_t i = 0, b = 0, n = 0; i < before.size(); ++i) {
+    if (b < band_idx.size() && band_idx[b] == Index(i)) {
+      ++b;
+      continue;
+    }
+    if (n++ % stride != 0) continue;
+    queries_before.push_back(before[i]);
+    queries_after.push_back(after[i]);
+  }
+  const KdTree tree_before(before), tree_after(after);
+  const double rough_before = quadric_roughness(before, tree_before, queries_before);
+  const double rough_after = quadric_roughness(after, tree_after, queries_after);
+  return rough_after / std::max(rough_before, double(kMinRoughnessSpacings) * spacing);
+}
+
 /// In how many of kBandSectors directions around the hole's centre (in its plane) the copy's band
 /// points `band_idx` (into `keep`, into `copied`) lie.
 int band_sectors(const HoleSetup& h, std::span<const Vec3f> copied, std::span<const Index> keep,
@@ -133,8 +164,8 @@ int band_sectors(const HoleSetup& h, std::span<const Vec3f> copied, std::span<co
 }  // namespace
 
 bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedPatch& geometry,
-               std::span<const Vec3f> copy_colors, const FillOptions& options, HoleFillReport& rep,
-               std::vector<SampleValue>& values) {
+               std::span<const Vec3f> copy_colors, bool by_hand, const FillOptions& options,
+               HoleFillReport& rep, std::vector<SampleValue>& values) {
   const PointCloud& cloud = s.cloud;
   const bool colored = !copy_colors.empty();
   const std::vector<Index>& src = geometry.source;
@@ -202,12 +233,22 @@ bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedP
   rep.copied_points = keep.size();
   const std::span<const Vec3f> warped_colors =
       colored ? std::span<const Vec3f>(warp.colors) : std::span<const Vec3f>();
+  const std::vector<Vec3f> placed = pts;
   if (options.geometry_warp == GeometryWarp::ThinPlate) {
     thin_plate_displace(h, pts, band_idx, nrm, options);
-    interpolate(h, pts, nrm, warped_colors, values);
   } else {
-    interpolate(h, warp.positions, nrm, warped_colors, values);
+    pts = warp.positions;
   }
+  rep.warp_roughening = warp_roughening(placed, pts, band_idx, h.sample_spacing);
+  if (!by_hand && options.max_warp_roughening > 0 &&
+      rep.warp_roughening > options.max_warp_roughening) {
+    std::ostringstream why;
+    why << "the warp onto the rim makes the copy " << std::setprecision(2) << rep.warp_roughening
+        << " times as rough (above " << options.max_warp_roughening << ")";
+    rep.reason = why.str();
+    return false;
+  }
+  interpolate(h, pts, nrm, warped_colors, values);
   // At most a quarter of the hole's radius: a small hole is mostly rim, and blending it all
   // would replace the copy by the smooth surface.
   feather_into_rim(h, std::min(options.seam_feather_spacings * h.sample_spacing, 0.25f * h.radius),

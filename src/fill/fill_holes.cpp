@@ -174,7 +174,7 @@ bool copy_context(const FillPreparation::Impl& s, const HoleSetup& h,
   } else if (colored) {
     colors = copy_colors(s, h, ranking, geometry, color_choice, options, rep);
   }
-  if (!copy_fill(s, h, geometry, colors, options, rep, values)) {
+  if (!copy_fill(s, h, geometry, colors, by_hand, options, rep, values)) {
     rep.geometry.used = false;
     rep.color = {};
     return false;

@@ -181,10 +181,12 @@ struct SampleValue {
 
 /// Warps the placed geometry copy onto the rim (§6.2–6.3) with colours `copy_colors` (one per
 /// geometry source point, empty without colour) and interpolates it at the hole's samples.
-/// Returns false (and says why in rep.reason) when the copy does not reach the hole.
+/// Returns false (and says why in rep.reason) when the copy does not reach or surround the
+/// hole, or when the warp crumples it (FillOptions::max_warp_roughening; not for a copy the
+/// user chose, `by_hand`).
 bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedPatch& geometry,
-               std::span<const Vec3f> copy_colors, const FillOptions& options, HoleFillReport& rep,
-               std::vector<SampleValue>& values);
+               std::span<const Vec3f> copy_colors, bool by_hand, const FillOptions& options,
+               HoleFillReport& rep, std::vector<SampleValue>& values);
 
 /// The new points of one hole and its report.
 struct HoleOutput {

@@ -94,6 +94,7 @@ nlohmann::json fill_report_to_json(const FillResult& result, const PointCloud& c
          {"depth_step", h.depth_step},
          {"rim_roughness", h.rim_roughness},
          {"noise_sigma", h.noise_sigma},
+         {"warp_roughening", h.warp_roughening},
          {"seconds", h.seconds}});
   return {{"points_added", result.added.size()}, {"seconds", result.seconds}, {"holes", holes}};
 }

@@ -278,6 +278,29 @@ TEST_F(FillChoice, ACopyBelowTheBandFitnessFallsBackUnlessChosen) {
   EXPECT_EQ(fill_holes(prep(), strict).holes[0].method, FillMethod::Context);
 }
 
+TEST_F(FillChoice, ACopyRoughenedByItsWarpFallsBackUnlessChosen) {
+  // The exact relief copy keeps its roughness through the warp (ratio 1); a gate below that
+  // stands for a warp that crumples its copy, as on the dragon (fill_warp_test.cpp).
+  FillOptions strict;
+  strict.max_warp_roughening = 0.5f;
+  const FillResult gated = fill_holes(prep(), strict);
+  ASSERT_EQ(gated.holes.size(), 1u);
+  EXPECT_EQ(gated.holes[0].method, FillMethod::Smooth);
+  EXPECT_FALSE(gated.holes[0].geometry.used);
+  EXPECT_NE(gated.holes[0].reason.find("the warp onto the rim makes the copy"), std::string::npos)
+      << gated.holes[0].reason;
+  EXPECT_GT(gated.holes[0].warp_roughening, 0.5);
+  // The same points as a copy refused before its warp (by its band's fitness): nothing of the
+  // refused copy is left behind.
+  FillOptions unfit;
+  unfit.min_band_fitness = 1.5f;
+  EXPECT_EQ(gated.added.positions, fill_holes(prep(), unfit).added.positions);
+  HoleChoice second;
+  second.geometry.candidate_rank = 1;
+  strict.choices = {second};
+  EXPECT_EQ(fill_holes(prep(), strict).holes[0].method, FillMethod::Context);
+}
+
 TEST_F(FillChoice, BadChoicesAreRejected) {
   const auto fill_with = [&](const HoleChoice& c) {
     FillOptions opt;

@@ -18,3 +18,5 @@ scanmend_add_test(fill_depth_levels_test SOURCES fill/fill_depth_levels_test.cpp
   DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_implicit_test SOURCES fill/fill_implicit_test.cpp
   DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)
+scanmend_add_test(fill_warp_test SOURCES fill/fill_warp_test.cpp
+  DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)

@@ -75,6 +75,9 @@ struct HoleFillReport {
   /// The rim band's roughness (world units; FillOptions::match_noise), and the standard
   /// deviation of the noise the new points were given to match it (0 when none).
   double rim_roughness = 0, noise_sigma = 0;
+  /// How many times as rough the warp onto the rim made the copy where it fills the hole
+  /// (FillOptions::max_warp_roughening); 0 when no copy was warped.
+  double warp_roughening = 0;
   double seconds = 0;
 };
 

@@ -48,6 +48,12 @@ struct FillOptions {
   /// does not meet the hole's surroundings and the hole is filled smoothly (docs/fill.md
   /// "Session 7: copies that do not meet their rim"). A copy the user chose is kept. 0: off.
   float min_band_fitness = 0.5f;
+  /// Above this ratio of the copy's roughness where it fills the hole after its warp onto the
+  /// rim to the same before it (quadric_roughness of the same copied points), the warp has not
+  /// bent the copy but crumpled it — its displacement swings within a few spacings, as where
+  /// the copy's band is a poor height field — and the hole is filled smoothly (docs/fill.md
+  /// "Session 16: warps that crumple the copy"). A copy the user chose is kept. 0: off.
+  float max_warp_roughening = 3.0f;
   /// ICP refines the selector's placement of a copy; it does not relocate it. A refinement that
   /// moves the copied points' centroid by more than this many hole radii has slid along the
   /// surface to another match (a groove, a cylinder: point-to-plane ICP is free along them) and
