@@ -254,19 +254,11 @@ TEST(FillDepthLevels, AQuantisedFrameDoesNotFollowTheRimImplicit) {
 // error is read pixel by pixel.
 TEST(FillDepthLevelsRealData, KinectTableHoleFollowsTheTableNotTheSteps) {
   SCANMEND_REQUIRE_DATA(path, "kinect_tabletop_rgb.ply");
-  const PointCloud full = read_ply(path).cloud;
+  PointCloud cloud = read_ply(path).cloud;
   const Vec3f center(-0.10666f, 0.14287f, 0.60718f);  // bench hole 1 of the colour group
   const float radius = 0.04f;
-  const float s = estimate_spacing(KdTree(full.positions)).median_kth;
-  std::vector<Index> keep;
-  std::vector<Vec3f> removed;
-  for (Index i = 0; i < full.size(); ++i)
-    if ((full.positions[i] - center).norm() < radius) {
-      removed.push_back(full.positions[i]);
-    } else {
-      keep.push_back(i);
-    }
-  const PointCloud cloud = select_points(full, keep);
+  const float s = estimate_spacing(KdTree(cloud.positions)).median_kth;  // of the whole frame
+  const std::vector<Vec3f> removed = test::punch_ball_hole(cloud, center, radius).positions;
   HoleDetectionResult holes;
   holes.holes.push_back(test::ball_hole(cloud, 0, center, radius, 1.2f * s));
   holes.spacing = s;

@@ -16,6 +16,7 @@
 #include "scanmend/spatial/kd_tree.h"
 #include "scanmend/spatial/spacing.h"
 #include "support/data_path.h"
+#include "support/fixtures.h"
 
 namespace scanmend {
 namespace {
@@ -66,18 +67,10 @@ TEST(FillWarp, AnExactCopyIsNotRoughenedAndABentOneIsNotCrumpled) {
 // hole's samples it is 1.8 times as rough as the surface it replaces, the smooth fill 1.1 times.
 TEST(FillWarpRealData, ADragonCopyCrumpledByItsWarpIsRefused) {
   SCANMEND_REQUIRE_DATA(path, "dragon.ply");
-  const PointCloud full = read_ply(path).cloud;
+  PointCloud cloud = read_ply(path).cloud;
   const Vec3f center(0.02317f, 0.07547f, -0.03585f);
   const float radius = 0.00873f;
-  std::vector<Index> keep;
-  std::vector<Vec3f> removed;
-  for (Index i = 0; i < full.size(); ++i)
-    if ((full.positions[i] - center).norm() < radius) {
-      removed.push_back(full.positions[i]);
-    } else {
-      keep.push_back(i);
-    }
-  const PointCloud cloud = select_points(full, keep);
+  const std::vector<Vec3f> removed = test::punch_ball_hole(cloud, center, radius).positions;
   const float s = estimate_spacing(KdTree(cloud.positions)).median_kth;
   HoleDetectionResult holes;
   holes.holes.push_back(test::ball_hole(cloud, 0, center, radius, 1.2f * s));
