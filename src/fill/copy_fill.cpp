@@ -226,11 +226,6 @@ bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedP
   }
   // The Poisson warp (§6.2–6.3): geometry, then the colour correction.
   const WarpResult warp = warp_patch(pts, cols, band_idx, targets, target_colors);
-  rep.cg_iterations = warp.geometry.iterations;
-  rep.cg_residual = warp.geometry.residual;
-  rep.color_cg_iterations = warp.color.iterations;
-  rep.color_cg_residual = warp.color.residual;
-  rep.copied_points = keep.size();
   const std::span<const Vec3f> warped_colors =
       colored ? std::span<const Vec3f>(warp.colors) : std::span<const Vec3f>();
   const std::vector<Vec3f> placed = pts;
@@ -248,6 +243,12 @@ bool copy_fill(const FillPreparation::Impl& s, const HoleSetup& h, const PlacedP
     rep.reason = why.str();
     return false;
   }
+  // The solves and the copy's size are reported for a copy that is used only.
+  rep.cg_iterations = warp.geometry.iterations;
+  rep.cg_residual = warp.geometry.residual;
+  rep.color_cg_iterations = warp.color.iterations;
+  rep.color_cg_residual = warp.color.residual;
+  rep.copied_points = keep.size();
   interpolate(h, pts, nrm, warped_colors, values);
   // At most a quarter of the hole's radius: a small hole is mostly rim, and blending it all
   // would replace the copy by the smooth surface.

@@ -290,6 +290,8 @@ TEST_F(FillChoice, ACopyRoughenedByItsWarpFallsBackUnlessChosen) {
   EXPECT_NE(gated.holes[0].reason.find("the warp onto the rim makes the copy"), std::string::npos)
       << gated.holes[0].reason;
   EXPECT_GT(gated.holes[0].warp_roughening, 0.5);
+  EXPECT_EQ(gated.holes[0].copied_points, 0u);  // the refused copy's warp is not reported
+  EXPECT_EQ(gated.holes[0].cg_iterations, 0);
   // The same points as a copy refused before its warp (by its band's fitness): nothing of the
   // refused copy is left behind.
   FillOptions unfit;
