@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -32,14 +33,16 @@ std::array<float, N> parse_floats(const std::string& text, char sep, const char*
     try {
       std::size_t used = 0;
       out[n] = std::stof(part, &used);
-      if (used != part.size()) throw std::invalid_argument(part);
+      if (used != part.size() || !std::isfinite(out[n])) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw CLI::ValidationError(what, "'" + text + "' is not " + std::to_string(N) + " numbers");
+      throw CLI::ValidationError(what,
+                                 "'" + text + "' is not " + std::to_string(N) + " finite numbers");
     }
     ++n;
   }
   if (n != N || std::getline(in, part, sep))
-    throw CLI::ValidationError(what, "'" + text + "' is not " + std::to_string(N) + " numbers");
+    throw CLI::ValidationError(what,
+                               "'" + text + "' is not " + std::to_string(N) + " finite numbers");
   return out;
 }
 

@@ -29,6 +29,7 @@ int run(int argc, char** argv) {
   add(add_fill_command(app, session));
   add(add_candidates_command(app, session));
   add(add_serve_command(app, session));
+  require_finite_floats(app);
 
   try {
     app.parse(argc, argv);

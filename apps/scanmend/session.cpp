@@ -1,6 +1,8 @@
 #include "session.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -117,6 +119,23 @@ void Session::write_stats() const {
                             {"peak_rss_mb", peak_rss_mb()},
                             {"threads", omp_get_max_threads()}};
   write_file_atomically(options.stats_path, j.dump(2) + "\n");
+}
+
+void require_finite_floats(CLI::App& app) {
+  // First among the option's checks (transform() inserts at the front), so that an infinity is
+  // named as such rather than as out of a range.
+  const CLI::Validator finite(
+      [](std::string& value) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (end != value.c_str() && !std::isfinite(v)) return value + " is not a finite number";
+        return {};
+      },
+      "");
+  for (CLI::Option* option : app.get_options())
+    if (option->get_type_name().rfind("FLOAT", 0) == 0) option->transform(finite);
+  for (CLI::App* command : app.get_subcommands({}))
+    require_finite_floats(*command);
 }
 
 }  // namespace scanmend::cli

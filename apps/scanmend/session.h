@@ -73,4 +73,9 @@ class Session {
 /// Peak resident set size of this process in MiB.
 double peak_rss_mb();
 
+/// Refuses NaN and infinities on every floating-point option of `app` and its commands: they
+/// parse as floats and pass CLI11's range checks, since every comparison with NaN is false.
+/// Call once every option is added.
+void require_finite_floats(CLI::App& app);
+
 }  // namespace scanmend::cli

@@ -38,8 +38,15 @@ ScreenPoint Camera::project(const Vec3f& p) const {
 Camera make_camera(std::span<const Vec3f> positions, const ViewOptions& options, int width,
                    int height) {
   SCANMEND_CHECK(width > 0 && height > 0, "picture size must be positive");
+  // A NaN angle or axis would reach the splatting as NaN pixel coordinates.
+  SCANMEND_CHECK(std::isfinite(options.azimuth_deg) && std::isfinite(options.elevation_deg),
+                 "view angles must be finite");
+  SCANMEND_CHECK(options.up.allFinite() && (!options.look_at || options.look_at->allFinite()),
+                 "up vector and look-at point must be finite");
   SCANMEND_CHECK(options.up.norm() > 0, "up vector must not be zero");
-  SCANMEND_CHECK(!options.view_radius || *options.view_radius > 0, "view_radius must be > 0");
+  SCANMEND_CHECK(
+      !options.view_radius || (*options.view_radius > 0 && std::isfinite(*options.view_radius)),
+      "view_radius must be > 0 and finite");
   SCANMEND_CHECK(options.fov_deg > 0 && options.fov_deg < 180, "fov_deg must be in (0, 180)");
   SCANMEND_CHECK(options.margin >= 0 && options.margin < 0.5f, "margin must be in [0, 0.5)");
 

@@ -80,6 +80,27 @@ TEST(Cli, UsageErrorsExitWithOne) {
   EXPECT_FALSE(fs::exists(dir / "x.ply"));
 }
 
+// NaN and infinities parse as floats and pass CLI11's range checks; before session 16 they were
+// taken (a NaN gate is silently off) and `render --view nan,nan` crashed.
+TEST(Cli, NonFiniteNumbersAreUsageErrors) {
+  const auto dir = test::temp_dir("cli");
+  const std::string fill = "fill " + sample() + " -o '" + (dir / "x.ply").string() + "' ";
+  const std::string render = "render " + sample() + " -o '" + (dir / "x.png").string() + "' ";
+  for (const std::string& args :
+       {fill + "--max-warp-roughening nan", fill + "--min-band-fitness nan",
+        fill + "--seam-feather inf", fill + "--donor-scale -inf", fill + "--cover-factor 1e400",
+        "detect " + sample() + " -o '" + (dir / "h.json").string() + "' --cell-size nan",
+        render + "--view-radius nan", render + "--view nan,nan", render + "--view 10,inf",
+        render + "--look-at 1,nan,2"}) {
+    const CliRun r = run_cli(args, dir);
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("finite number"), std::string::npos) << args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.ply"));
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+  EXPECT_FALSE(fs::exists(dir / "h.json"));
+}
+
 TEST(Cli, BadInputExitsWithTwoAndOneLine) {
   const auto dir = test::temp_dir("cli");
   const CliRun missing = run_cli("info '" + (dir / "none.ply").string() + "'", dir);

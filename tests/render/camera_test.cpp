@@ -1,5 +1,6 @@
 #include "scanmend/render/camera.h"
 
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -115,6 +116,25 @@ TEST(Camera, RejectsBadArguments) {
   EXPECT_THROW(make_camera(kCube, view, 10, 10), PreconditionError);
   view = {};
   view.view_radius = 0.0f;
+  EXPECT_THROW(make_camera(kCube, view, 10, 10), PreconditionError);
+  // Non-finite values would reach the splatting as NaN pixel coordinates (`render --view nan,nan`
+  // crashed the CLI).
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  view = {};
+  view.azimuth_deg = nan;
+  EXPECT_THROW(make_camera(kCube, view, 10, 10), PreconditionError);
+  view = {};
+  view.elevation_deg = inf;
+  EXPECT_THROW(make_camera(kCube, view, 10, 10), PreconditionError);
+  view = {};
+  view.up = Vec3f(0, nan, 0);
+  EXPECT_THROW(make_camera(kCube, view, 10, 10), PreconditionError);
+  view = {};
+  view.look_at = Vec3f(inf, 0, 0);
+  EXPECT_THROW(make_camera(kCube, view, 10, 10), PreconditionError);
+  view = {};
+  view.view_radius = inf;
   EXPECT_THROW(make_camera(kCube, view, 10, 10), PreconditionError);
 }
 

@@ -65,7 +65,8 @@ struct Camera {
 /// The camera looking at `positions` (#P by 3) with `options`, for a width × height picture.
 /// Without view_radius it frames the projected extent of all points (centred on that extent, so
 /// the look-at point then only sets the orbit centre). Throws PreconditionError for non-positive
-/// sizes, a zero up vector or a non-positive view_radius / fov.
+/// sizes, non-finite angles, up vector or look-at point, a zero up vector or a non-positive or
+/// infinite view_radius, a fov outside (0, 180).
 Camera make_camera(std::span<const Vec3f> positions, const ViewOptions& options, int width,
                    int height);
 
