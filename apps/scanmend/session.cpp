@@ -22,8 +22,9 @@ namespace scanmend::cli {
 
 void Session::add_global_options(CLI::App& app) {
   app.add_flag("-q,--quiet", options.quiet, "No progress or messages on stderr (warnings stay)");
-  app.add_option("--threads", options.threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  // Capped: OpenMP crashes when the system cannot start the threads asked for (100,000 did).
+  app.add_option("--threads", options.threads, "Worker threads, at most 1024 (default: all cores)")
+      ->check(CLI::Range(0, 1024));
   app.add_option("--stats", options.stats_path,
                  "Write stage timings and peak memory to this JSON file");
   app.add_option("--max-points", options.max_points,

@@ -146,6 +146,26 @@ HoleDetectionResult detect_holes(const PointCloud& cloud, const DetectOptions& o
     hi = hi.cwiseMax(p);
   }
   float h = options.cell_size > 0 ? options.cell_size : options.cell_factor * spacing.median_kth;
+  if (options.cell_size > 0) {
+    // An explicit cell must resolve the scan: not finer than the grid's 2^20 cells a side, and
+    // not coarser than the scan itself (the field would be one cell, and its distances, of the
+    // cell's order, overflow single precision from about 1e19 on).
+    const float extent = (hi - lo).maxCoeff();
+    char line[200];
+    if (!(extent < 1048000.f * h)) {
+      std::snprintf(line, sizeof line,
+                    "detect_holes: cell size %.3g is too small for the scan's extent %.3g (at "
+                    "most about 1e6 cells a side)",
+                    double(h), double(extent));
+      throw PreconditionError(line);
+    }
+    if (!(h <= extent)) {
+      std::snprintf(line, sizeof line,
+                    "detect_holes: cell size %.3g is larger than the scan's extent %.3g", double(h),
+                    double(extent));
+      throw PreconditionError(line);
+    }
+  }
   if (options.cell_size <= 0) {
     const float capped = (hi - lo).maxCoeff() / float(options.max_grid_cells);
     // A far-away cluster (a reflection, another object) or a very wide scene coarsens the

@@ -70,6 +70,7 @@ TEST(Cli, UsageErrorsExitWithOne) {
   EXPECT_EQ(run_cli("info", dir).code, 1);
   EXPECT_EQ(run_cli("frobnicate x.ply", dir).code, 1);
   EXPECT_EQ(run_cli("info " + sample() + " --threads -3", dir).code, 1);
+  EXPECT_EQ(run_cli("info " + sample() + " --threads 100000", dir).code, 1);  // crashed OpenMP
   EXPECT_EQ(
       run_cli("render " + sample() + " -o " + (dir / "x.png").string() + " --size 12xq", dir).code,
       1);

@@ -137,6 +137,13 @@ TEST(DetectHoles, FarClusterIsDroppedOrReported) {
   EXPECT_GT(coarse.cell_size, 10.f * alone.cell_size);
   keep.cell_size = alone.cell_size;
   EXPECT_THROW(detect_holes(far, keep), PreconditionError);
+  // Explicit cells beyond the scan's resolution either way are refused, not run (a cell of 1e20
+  // crashed: its distances overflow single precision).
+  for (const float h : {1e-9f, 1e3f, 1e20f}) {
+    DetectOptions explicit_cell;
+    explicit_cell.cell_size = h;
+    EXPECT_THROW(detect_holes(sphere, explicit_cell), PreconditionError) << h;
+  }
 }
 
 TEST(DetectHoles, TorusWithAPunchedHole) {

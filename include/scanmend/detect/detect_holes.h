@@ -18,7 +18,8 @@ namespace scanmend {
 struct DetectOptions {
   /// Grid cell size (world units). 0: `cell_factor` × the sampling spacing (the median distance
   /// to the 6th neighbour), raised when needed so the grid's longest side has at most
-  /// `max_grid_cells` cells.
+  /// `max_grid_cells` cells. An explicit size must lie between the scan's extent / 1e6 and its
+  /// extent (PreconditionError otherwise).
   float cell_size = 0;
   /// Cell size in spacings when cell_size is 0. 1.5 measured best (docs/detect.md): smaller lets
   /// gaps between scan lines leak the fronts, larger hides holes under ~3 spacings.
