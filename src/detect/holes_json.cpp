@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scanmend/core/error.h"
+#include "scanmend/core/point_cloud.h"
 
 namespace scanmend {
 namespace {
@@ -123,6 +124,12 @@ HoleDetectionResult holes_from_json(std::string_view text, const PointCloud& clo
                         hole.boundary.end());
     if (!(hole.radius > 0))
       throw fail("hole " + std::to_string(hole.id) + " has no positive radius");
+    // The points' own range (core/point_cloud.h): beyond it squared distances overflow, and the
+    // fill's kd-trees over the hole's frame refuse them.
+    if (!is_usable_position(hole.center) || !(hole.radius <= kMaxCoordinate) ||
+        !hole.normal.allFinite())
+      throw fail("hole " + std::to_string(hole.id) +
+                 " has a centre, radius or normal beyond ±1e18 or not finite");
     if (hole.normal.norm() > 0) hole.normal.normalize();
     result.holes.push_back(std::move(hole));
   }

@@ -102,6 +102,25 @@ TEST(Cli, NonFiniteNumbersAreUsageErrors) {
   EXPECT_FALSE(fs::exists(dir / "h.json"));
 }
 
+// A holes.json whose hole lies beyond the points' usable range (core/point_cloud.h) stopped the
+// fill with an internal error from a kd-tree (exit 3); it is bad input.
+TEST(Cli, HoleBeyondTheCoordinateRangeIsBadInput) {
+  const auto dir = test::temp_dir("cli");
+  for (const std::string hole : {R"("center": [1e30, 0, 0], "radius": 1, "normal": [1, 0, 0])",
+                                 R"("center": [0, 0, 0], "radius": 1e30, "normal": [1, 0, 0])"}) {
+    const fs::path holes = dir / "holes.json";
+    std::ofstream(holes) << R"({"points": 4299, "holes": [{"id": 0, )" << hole
+                         << R"(, "boundary": [0, 1, 2, 3, 4, 5, 6, 7, 8]}], "border": []})";
+    const CliRun r = run_cli("fill " + sample() + " -o '" + (dir / "x.ply").string() +
+                                 "' --holes '" + holes.string() + "'",
+                             dir);
+    EXPECT_EQ(r.code, 2) << hole << "\n" << r.err;
+    EXPECT_NE(r.err.find("beyond ±1e18"), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "x.ply"));
+  }
+}
+
 TEST(Cli, BadInputExitsWithTwoAndOneLine) {
   const auto dir = test::temp_dir("cli");
   const CliRun missing = run_cli("info '" + (dir / "none.ply").string() + "'", dir);
