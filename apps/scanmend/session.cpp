@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include <omp.h>
@@ -124,12 +125,14 @@ void Session::write_stats() const {
 
 void require_finite_floats(CLI::App& app) {
   // First among the option's checks (transform() inserts at the front), so that an infinity is
-  // named as such rather than as out of a range.
+  // named as such rather than as out of a range. The options are single precision: beyond its
+  // range (1e39) a value parses as an infinity.
   const CLI::Validator finite(
       [](std::string& value) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(value.c_str(), &end);
-        if (end != value.c_str() && !std::isfinite(v)) return value + " is not a finite number";
+        if (end != value.c_str() && !(std::abs(v) <= std::numeric_limits<float>::max()))
+          return value + " is not a finite number";
         return {};
       },
       "");

@@ -90,6 +90,7 @@ TEST(Cli, NonFiniteNumbersAreUsageErrors) {
   for (const std::string& args :
        {fill + "--max-warp-roughening nan", fill + "--min-band-fitness nan",
         fill + "--seam-feather inf", fill + "--donor-scale -inf", fill + "--cover-factor 1e400",
+        fill + "--max-warp-roughening 1e39",
         "detect " + sample() + " -o '" + (dir / "h.json").string() + "' --cell-size nan",
         render + "--view-radius nan", render + "--view nan,nan", render + "--view 10,inf",
         render + "--look-at 1,nan,2"}) {
