@@ -194,6 +194,11 @@ Handler add_fill_command(CLI::App& app, Session& session) {
                   "Blend harmonic colours into the nearest rim colour over this many spacings "
                   "(0: off)")
       ->check(CLI::Range(0.0f, 100.0f));
+  sub->add_option("--color-synthesis-margin", o.color_synthesis_margin,
+                  "Synthesize an uncopied hole's colour from its context when that predicts "
+                  "held-out discs with below this fraction of the harmonic fill's error (0: "
+                  "always harmonic)")
+      ->check(CLI::Range(0.0f, 10.0f));
   sub->add_flag("--rim-spline-gcv", o.cross_validate_hole_spline,
                 "Smooth the hole's surface by cross-validation (automatic on quantised frames)");
   sub->add_flag("!--height-spline", o.implicit_surface,

@@ -282,8 +282,18 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
   const auto t_remainder = Clock::now();
   cover_remainder(s, h, options, out);
   rep.remainder_seconds = seconds_since(t_remainder);
-  if (s.cloud.has_colors() && (!context_done || harmonic_color))
+  if (s.cloud.has_colors() && (!context_done || harmonic_color)) {
     continue_rim_texture(s, options.rim_texture_spacings * s.spacing, out);
+    synthesize_hole_colors(s, h, options, out);
+    const ColorSynthesisReport& cs = rep.color_synthesis;
+    if (cs.chosen) {
+      std::ostringstream why;
+      why << rep.reason << (rep.reason.empty() ? "" : "; ")
+          << "colour synthesized from the context (held-out ΔE " << std::setprecision(3)
+          << cs.synthesized_de << " against harmonic " << cs.harmonic_de << ")";
+      rep.reason = why.str();
+    }
+  }
   rep.points_added = out.positions.size();
   rep.seconds = seconds_since(t0);
   return out;

@@ -194,6 +194,12 @@ struct HoleOutput {
   HoleFillReport report;
 };
 
+/// Replaces the harmonic colours of a hole's new points (`out`) by exemplar-inpainted ones on the
+/// hole's plane when held-out discs of its context say they predict it better
+/// (FillOptions::color_synthesis_margin); reports in out.report.color_synthesis.
+void synthesize_hole_colors(const FillPreparation::Impl& s, const HoleSetup& h,
+                            const FillOptions& options, HoleOutput& out);
+
 /// Replaces a hole's new points (`out`) by one on each empty pixel of a depth frame's lattice
 /// that they cover (docs/fill.md, "Session 8: depth frames"): on the pixel's ray, where the plane
 /// of the new points around it crosses it, with their weighted normal and colour. Pixels set in

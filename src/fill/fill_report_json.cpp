@@ -36,6 +36,19 @@ nlohmann::json candidates_to_json(const std::vector<Candidate>& list, const Poin
   return a;
 }
 
+/// null when the hole's colour was copied (or the scan has none): no synthesis was considered.
+nlohmann::json synthesis_to_json(const ColorSynthesisReport& c) {
+  if (!c.tried) return nullptr;
+  return {{"chosen", c.chosen},
+          {"trials", c.trials},
+          {"harmonic_de", c.harmonic_de},
+          {"synthesized_de", c.synthesized_de},
+          {"grid", {c.grid_width, c.grid_height}},
+          {"cell", c.cell},
+          {"points", c.points},
+          {"seconds", c.seconds}};
+}
+
 }  // namespace
 
 nlohmann::json candidate_to_json(const Candidate& c, const PointCloud& cloud) {
@@ -95,6 +108,7 @@ nlohmann::json fill_report_to_json(const FillResult& result, const PointCloud& c
          {"rim_roughness", h.rim_roughness},
          {"noise_sigma", h.noise_sigma},
          {"warp_roughening", h.warp_roughening},
+         {"color_synthesis", synthesis_to_json(h.color_synthesis)},
          {"seconds", h.seconds}});
   return {{"points_added", result.added.size()}, {"seconds", result.seconds}, {"holes", holes}};
 }

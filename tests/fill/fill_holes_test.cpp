@@ -345,6 +345,7 @@ TEST(FillHoles, HarmonicColoursContinueTheRimsTextureAtTheSeam) {
   const Punched p = punch(cloud, {{40.f, 40.f}}, 9.f, [](float, float) { return 0.f; });
   FillOptions options;
   options.method = FillMethod::Smooth;
+  options.color_synthesis_margin = 0;  // the harmonic colours themselves (stripes synthesize)
   options.rim_texture_spacings = 0;
   const FillResult plain = fill_holes(p.cloud, p.holes, options);
   options.rim_texture_spacings = 4;

@@ -20,3 +20,7 @@ scanmend_add_test(fill_implicit_test SOURCES fill/fill_implicit_test.cpp
   DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_warp_test SOURCES fill/fill_warp_test.cpp
   DEPENDS scanmend_fill scanmend_io OpenMP::OpenMP_CXX)
+scanmend_add_test(exemplar_inpainting_test SOURCES fill/exemplar_inpainting_test.cpp
+  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
+scanmend_add_test(fill_color_synthesis_test SOURCES fill/fill_color_synthesis_test.cpp
+  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)

@@ -45,6 +45,19 @@ struct ChosenPatch {
 };
 
 /// What happened at one hole.
+/// The colour synthesis of a hole whose colour is not copied (FillOptions::
+/// color_synthesis_margin; docs/fill.md, "Session 17: colour that continues").
+struct ColorSynthesisReport {
+  bool tried = false;   ///< the context was rasterized and tested
+  bool chosen = false;  ///< the new points' colours are the exemplar fill's
+  int trials = 0;       ///< held-out discs of the context (0: none fitted in it)
+  double harmonic_de = 0, synthesized_de = 0;  ///< their mean ΔE76 by either method
+  int grid_width = 0, grid_height = 0;
+  float cell = 0;          ///< grid cell (world units)
+  std::size_t points = 0;  ///< new points given a synthesized colour
+  double seconds = 0;
+};
+
 struct HoleFillReport {
   int hole_id = 0;
   FillMethod method = FillMethod::Context;  ///< the method that filled it
@@ -78,6 +91,7 @@ struct HoleFillReport {
   /// How many times as rough the warp onto the rim made the copy where it fills the hole
   /// (FillOptions::max_warp_roughening); 0 when no copy was warped.
   double warp_roughening = 0;
+  ColorSynthesisReport color_synthesis;
   double seconds = 0;
 };
 

@@ -101,6 +101,13 @@ struct FillOptions {
   /// the harmonic solve blurs a textured rim's pattern within a spacing of the seam (docs/fill.md,
   /// "Session 11: the rim's texture continues"). 0: off.
   float rim_texture_spacings = 6.0f;
+  /// A hole whose colour is not copied (no colour candidate passes min_color_similarity, or the
+  /// smooth fill) gets exemplar-inpainted colours on its plane instead of harmonic ones when,
+  /// on discs of its own context hidden and refilled by both methods, the synthesis's mean ΔE
+  /// is below this fraction of the harmonic fill's: a line or an edge crossing the hole
+  /// continues through it instead of being smeared (exemplar_inpainting.h; docs/fill.md,
+  /// "Session 17: colour that continues"). 0: always harmonic.
+  float color_synthesis_margin = 0.9f;
   /// The hole's own thin-plate surface (the smooth fill's, and T_hole of a copy; not the slope
   /// spline of rim_slope_spacings) is smoothed by the λ of least generalized cross-validation
   /// score instead of nearly interpolating the rim band. Off by default: on the punched meshes

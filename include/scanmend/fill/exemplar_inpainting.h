@@ -1,0 +1,71 @@
+#pragma once
+// Colour synthesis on a hole's plane, beyond the paper: where no colour candidate matches its
+// rim (FillOptions::min_color_similarity), the paper's fallback is a harmonic (smooth) colour,
+// which smears a line or an edge that crosses the hole. Exemplar-based inpainting (Criminisi,
+// Pérez and Toyama, "Region filling and object removal by exemplar-based image inpainting",
+// IEEE TIP 2004) continues such structure from the hole's own context, cell by cell along the
+// isophotes; a held-out test on the context decides, per hole, which of the two predicts its
+// colours better (docs/fill.md, "Session 17: colour that continues").
+
+#include <cstdint>
+#include <vector>
+
+#include "scanmend/core/types.h"
+
+namespace scanmend {
+
+/// A colour image over a plane: `width` × `height` cells, row-major from cell (0, 0).
+struct ColorGrid {
+  enum State : std::uint8_t { Empty = 0, Known = 1, Target = 2 };
+  int width = 0, height = 0;
+  std::vector<Vec3f> colors;        ///< width × height RGB in [0, 1] (meaningful where Known)
+  std::vector<std::uint8_t> state;  ///< width × height State
+  ColorGrid() = default;
+  ColorGrid(int w, int h)
+      : width(w),
+        height(h),
+        colors(std::size_t(w) * h, Vec3f::Zero()),
+        state(std::size_t(w) * h, Empty) {}
+  std::size_t at(int x, int y) const { return std::size_t(y) * width + x; }
+};
+
+struct ExemplarOptions {
+  /// Patches are (2 half_width + 1)² cells: wider than a line crossing the hole (the room
+  /// fragment's tape lines, 6–8 cells wide, break at 4 and continue at 6; docs/fill.md).
+  int half_width = 6;
+};
+
+struct ExemplarResult {
+  std::size_t filled = 0;     ///< Target cells given a colour
+  std::size_t remaining = 0;  ///< Target cells left (no source patch, or off the front)
+  int iterations = 0;         ///< patches copied
+  std::size_t sources = 0;    ///< candidate source patches (fully Known)
+};
+
+/// Fills the Target cells of `grid` from its fully Known patches, highest priority first
+/// (confidence × isophote strength across the fill front), each from the Known patch of least
+/// squared CIELAB difference over the target patch's known cells; filled cells become Known.
+/// Deterministic whatever the thread count (ties go to the lower source index).
+ExemplarResult inpaint_exemplar(ColorGrid& grid, const ExemplarOptions& options = {});
+
+/// Fills the Target cells of `grid` with the harmonic interpolation (4-neighbour Laplace
+/// equation) of their Known neighbours; Target cells with no Known cell in reach stay Target.
+/// Returns the cells filled.
+std::size_t inpaint_harmonic(ColorGrid& grid);
+
+/// CIE 1976 ΔE between two sRGB colours in [0, 1] (D65).
+float delta_e76(const Vec3f& a, const Vec3f& b);
+
+struct ColorMethodTrial {
+  int trials = 0;             ///< held-out discs tested (0: the context holds none)
+  double harmonic_de = 0;     ///< mean ΔE76 of the harmonic fill over the held-out cells
+  double synthesized_de = 0;  ///< the same for the exemplar fill
+};
+
+/// Hides up to `trials` discs of `radius_cells` of Known cells (at evenly spaced positions of
+/// the cells whose disc and patch margin are Known), fills each by both methods and compares
+/// them with the hidden colours: the hole's context judges which predicts it.
+ColorMethodTrial compare_color_methods(const ColorGrid& grid, float radius_cells, int trials,
+                                       const ExemplarOptions& options = {});
+
+}  // namespace scanmend
