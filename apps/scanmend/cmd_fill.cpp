@@ -127,12 +127,16 @@ int run_fill(FillArgs& args, Session& session) {
                                                .dump(2) +
                                            "\n");
   session.end_stage();
-  std::size_t smooth = 0;
-  for (const HoleFillReport& h : result.holes)
+  std::size_t smooth = 0, synthesized = 0;
+  for (const HoleFillReport& h : result.holes) {
     smooth += h.method == FillMethod::Smooth;
-  session.info("filled " + std::to_string(result.holes.size()) + " hole(s) (" +
-               std::to_string(smooth) + " smooth), added " + std::to_string(result.added.size()) +
-               " points; wrote " + args.output);
+    synthesized += h.color_synthesis.chosen;
+  }
+  session.info(
+      "filled " + std::to_string(result.holes.size()) + " hole(s) (" + std::to_string(smooth) +
+      " smooth" +
+      (synthesized ? ", " + std::to_string(synthesized) + " with synthesized colour" : "") +
+      "), added " + std::to_string(result.added.size()) + " points; wrote " + args.output);
   return kOk;
 }
 

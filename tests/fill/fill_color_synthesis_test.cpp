@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include "fill_scenes.h"
+#include "scanmend/detect/detect_holes.h"
 #include "scanmend/fill/exemplar_inpainting.h"
 #include "scanmend/fill/fill_holes.h"
+#include "scanmend/io/ply.h"
 #include "scanmend/spatial/kd_tree.h"
 
 namespace scanmend {
@@ -98,6 +100,47 @@ TEST(FillColorSynthesis, WhiteNoiseKeepsTheHarmonicColours) {
   EXPECT_FALSE(rep.chosen) << rep.synthesized_de << " vs " << rep.harmonic_de;
   EXPECT_EQ(rep.points, 0u);
   EXPECT_EQ(tested.added.colors, harmonic.added.colors);
+}
+
+/// Mean ΔE of the new points within `reach` of a removed point, against that point's colour.
+double truth_error(const FillResult& r, const PointCloud& truth, float reach) {
+  const KdTree tree(truth.positions);
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < r.added.size(); ++i) {
+    const Neighbor q = tree.nearest(r.added.positions[i]);
+    if (q.sq_distance > reach * reach) continue;
+    sum += delta_e76(r.added.colors[i], truth.colors[q.index]);
+    ++n;
+  }
+  EXPECT_GT(n, r.added.size() / 2);
+  return sum / double(n);
+}
+
+// The README demo's sample (samples/room_wall_holes.ply, a real RGB-D wall: raw points and
+// colours): both holes detected, their geometry copied and their colour synthesized, nearer the
+// removed points' colours than the harmonic fill (the hole on the tapes' junction by far).
+TEST(FillColorSynthesisRealData, TheShippedRoomSampleKeepsItsTapeLines) {
+  const PointCloud cloud = read_ply(SCANMEND_ROOM_SAMPLE).cloud;
+  const PointCloud truth = read_ply(SCANMEND_ROOM_TRUTH).cloud;
+  ASSERT_TRUE(cloud.has_colors());
+  ASSERT_TRUE(truth.has_colors());
+  const HoleDetectionResult holes = detect_holes(cloud);
+  ASSERT_EQ(holes.holes.size(), 2u);
+  FillOptions options;
+  const FillResult synthesized = fill_holes(cloud, holes, options);
+  options.color_synthesis_margin = 0;
+  const FillResult harmonic = fill_holes(cloud, holes, options);
+  for (const HoleFillReport& h : synthesized.holes) {
+    EXPECT_EQ(h.method, FillMethod::Context) << h.reason;
+    EXPECT_TRUE(h.color_synthesis.chosen) << h.reason;
+  }
+  const float reach = 2 * holes.spacing;
+  const double e_synth = truth_error(synthesized, truth, reach);
+  const double e_harm = truth_error(harmonic, truth, reach);
+  std::cout << "room sample, mean ΔE to the removed points: synthesized " << e_synth
+            << ", harmonic " << e_harm << '\n';
+  EXPECT_LT(e_synth, 0.8 * e_harm);
 }
 
 }  // namespace

@@ -23,4 +23,7 @@ scanmend_add_test(fill_warp_test SOURCES fill/fill_warp_test.cpp
 scanmend_add_test(exemplar_inpainting_test SOURCES fill/exemplar_inpainting_test.cpp
   DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
 scanmend_add_test(fill_color_synthesis_test SOURCES fill/fill_color_synthesis_test.cpp
-  DEPENDS scanmend_fill OpenMP::OpenMP_CXX)
+  DEPENDS scanmend_fill scanmend_detect scanmend_io OpenMP::OpenMP_CXX)
+target_compile_definitions(fill_color_synthesis_test PRIVATE
+  SCANMEND_ROOM_SAMPLE="${PROJECT_SOURCE_DIR}/samples/room_wall_holes.ply"
+  SCANMEND_ROOM_TRUTH="${PROJECT_SOURCE_DIR}/samples/room_wall_holes_truth.ply")
