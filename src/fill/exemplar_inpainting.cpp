@@ -206,6 +206,7 @@ ExemplarResult inpaint_exemplar(ColorGrid& g, const ExemplarOptions& options) {
         best_s = local_s;
       }
     }
+    if (best_s < 0) break;  // no finite difference (non-finite colours)
     const int sx = sources[best_s] % g.width, sy = sources[best_s] / g.width;
     for (const Offset& o : patch) {
       const int tx = bx + o.dx, ty = by + o.dy;
