@@ -23,6 +23,12 @@ constexpr int kMaxGridCells = 400;
 constexpr int kTrials = 8;
 constexpr float kTrialRadii = 0.6f;
 constexpr float kMaxTrialCells = 16.f;
+// The synthesis is refused when more than kMaxForeignShare of its cells have a colour that fewer
+// than 2 % of the rim's cells show within kForeignDeltaE: a piece of a tape line pasted into a
+// plain wall's hole (room_rescan_donor holes 0 and 3: 3.5 % and 12.9 %, against at most 2.6 % on
+// the ten synthesized holes that beat the harmonic colour; docs/fill.md, "Session 17").
+constexpr float kForeignDeltaE = 15.f;
+constexpr double kMaxForeignShare = 0.03;
 
 struct CellIndex {
   int x = -1, y = -1;
@@ -180,9 +186,14 @@ void synthesize_hole_colors(const FillPreparation::Impl& s, const HoleSetup& h,
   rep.synthesized_de = trial.synthesized_de;
   rep.chosen =
       trial.trials > 0 && trial.synthesized_de < options.color_synthesis_margin * trial.harmonic_de;
+  ColorGrid filled;
   if (rep.chosen) {
-    ColorGrid filled = grid;
+    filled = grid;
     inpaint_exemplar(filled, ex);
+    rep.foreign_share = foreign_share(grid, filled, ex.half_width, kForeignDeltaE);
+    rep.chosen = rep.foreign_share <= kMaxForeignShare;
+  }
+  if (rep.chosen) {
     for (std::size_t i = 0; i < fresh_cells.size(); ++i) {
       const CellIndex& k = fresh_cells[i];
       if (k.x < 0) continue;

@@ -109,6 +109,56 @@ struct Offset {
 
 }  // namespace
 
+std::vector<int> rim_cells(const ColorGrid& g, int reach) {
+  std::vector<int> depth(g.state.size(), -1);
+  std::deque<int> queue;
+  for (std::size_t i = 0; i < g.state.size(); ++i)
+    if (g.state[i] == ColorGrid::Target) {
+      depth[i] = 0;
+      queue.push_back(int(i));
+    }
+  std::vector<int> rim;
+  while (!queue.empty()) {
+    const int c = queue.front();
+    queue.pop_front();
+    if (g.state[c] == ColorGrid::Known) rim.push_back(c);
+    if (depth[c] >= reach) continue;
+    const int x = c % g.width, y = c / g.width;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (!inside(g, x + dx, y + dy)) continue;
+        const std::size_t q = g.at(x + dx, y + dy);
+        if (depth[q] >= 0 || g.state[q] == ColorGrid::Empty) continue;
+        depth[q] = depth[c] + 1;
+        queue.push_back(int(q));
+      }
+  }
+  std::sort(rim.begin(), rim.end());
+  return rim;
+}
+
+double foreign_share(const ColorGrid& before, const ColorGrid& filled, int reach, float min_de) {
+  constexpr std::size_t kMaxRimColours = 1024;
+  // A colour a few rim cells show (a rim grazing a line's edge) does not make it the rim's.
+  constexpr double kMinRimShare = 0.02;
+  const std::vector<int> rim = rim_cells(before, reach);
+  std::vector<Vec3f> palette;
+  for (std::size_t i = 0; i < rim.size(); i += rim.size() / kMaxRimColours + 1)
+    palette.push_back(srgb_to_lab(before.colors[rim[i]]));
+  std::size_t filled_cells = 0, foreign = 0;
+  const float limit = min_de * min_de;
+  for (std::size_t i = 0; i < before.state.size(); ++i) {
+    if (before.state[i] != ColorGrid::Target || filled.state[i] != ColorGrid::Known) continue;
+    ++filled_cells;
+    const Vec3f c = srgb_to_lab(filled.colors[i]);
+    std::size_t near = 0;
+    for (const Vec3f& p : palette)
+      near += (p - c).squaredNorm() <= limit;
+    foreign += double(near) < kMinRimShare * double(palette.size());
+  }
+  return filled_cells ? double(foreign) / double(filled_cells) : 0.0;
+}
+
 float delta_e76(const Vec3f& a, const Vec3f& b) {
   return (srgb_to_lab(a) - srgb_to_lab(b)).norm();
 }

@@ -41,6 +41,7 @@ nlohmann::json synthesis_to_json(const ColorSynthesisReport& c) {
   if (!c.tried) return nullptr;
   return {{"chosen", c.chosen},
           {"trials", c.trials},
+          {"foreign_share", c.foreign_share},
           {"harmonic_de", c.harmonic_de},
           {"synthesized_de", c.synthesized_de},
           {"grid", {c.grid_width, c.grid_height}},

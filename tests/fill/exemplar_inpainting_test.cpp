@@ -114,6 +114,34 @@ TEST(ExemplarInpainting, TheContextChoosesSynthesisForLinesAndHarmonicForNoise) 
   EXPECT_GT(on_noise.synthesized_de, on_noise.harmonic_de);
 }
 
+TEST(ExemplarInpainting, TapePastedIntoAPlainHoleIsForeignAndTapeAcrossTheRimIsNot) {
+  // A plain wall with a tape line far from the hole: tape inside the hole is foreign to its rim.
+  ColorGrid plain(60, 60);
+  for (std::size_t i = 0; i < plain.colors.size(); ++i) {
+    plain.colors[i] = kWall;
+    plain.state[i] = ColorGrid::Known;
+  }
+  const auto cells = punch(plain, 30, 30, 10);
+  ColorGrid pasted = plain;
+  std::size_t taped = 0;
+  for (std::size_t c : cells) {
+    const bool on_stripe = (c % 60) < 33 && (c % 60) >= 28;  // a 5-cell stripe
+    pasted.state[c] = ColorGrid::Known;
+    pasted.colors[c] = on_stripe ? kTape : kWall;
+    taped += on_stripe;
+  }
+  EXPECT_DOUBLE_EQ(foreign_share(plain, pasted, 6, 15.f), double(taped) / double(cells.size()));
+  ColorGrid smooth = plain;
+  inpaint_harmonic(smooth);
+  EXPECT_EQ(foreign_share(plain, smooth, 6, 15.f), 0.0);
+  // The same stripe continuing a line that crosses the rim is the rim's own colour.
+  ColorGrid crossed = taped_wall(60, 5, 1.5707964f);
+  const ColorGrid truth = crossed;
+  punch(crossed, 30, 30, 10);
+  EXPECT_EQ(foreign_share(crossed, truth, 6, 15.f), 0.0);
+  EXPECT_FALSE(rim_cells(crossed, 6).empty());
+}
+
 TEST(ExemplarInpainting, NoRoomForATrialReportsNone) {
   ColorGrid g = taped_wall(30, 5, 0.3f);
   punch(g, 14.5f, 14.5f, 12);

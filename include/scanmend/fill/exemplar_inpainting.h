@@ -53,6 +53,16 @@ ExemplarResult inpaint_exemplar(ColorGrid& grid, const ExemplarOptions& options 
 /// Returns the cells filled.
 std::size_t inpaint_harmonic(ColorGrid& grid);
 
+/// The Known cells within `reach` cells (chessboard, through non-Empty cells) of a Target cell:
+/// the hole's rim on the grid, in index order.
+std::vector<int> rim_cells(const ColorGrid& grid, int reach);
+
+/// The share of the Target cells of `before` that `filled` gave a colour farther than `min_de`
+/// (ΔE76) from every colour of the rim (rim_cells(before, reach), at most 1024 of them): colour
+/// the synthesis brought into the hole from beyond its rim — a piece of a tape line pasted into
+/// a plain wall's hole, as Criminisi et al.'s match on a patch's known part allows.
+double foreign_share(const ColorGrid& before, const ColorGrid& filled, int reach, float min_de);
+
 /// CIE 1976 ΔE between two sRGB colours in [0, 1] (D65).
 float delta_e76(const Vec3f& a, const Vec3f& b);
 

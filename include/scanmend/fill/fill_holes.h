@@ -51,6 +51,9 @@ struct ColorSynthesisReport {
   bool tried = false;   ///< the context was rasterized and tested
   bool chosen = false;  ///< the new points' colours are the exemplar fill's
   int trials = 0;       ///< held-out discs of the context (0: none fitted in it)
+  /// Share of the synthesized cells 15 ΔE from every rim colour (exemplar_inpainting.h
+  /// foreign_share); above 3 % the synthesis is refused (docs/fill.md, "Session 17").
+  double foreign_share = 0;
   double harmonic_de = 0, synthesized_de = 0;  ///< their mean ΔE76 by either method
   int grid_width = 0, grid_height = 0;
   float cell = 0;          ///< grid cell (world units)
