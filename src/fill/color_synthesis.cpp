@@ -26,7 +26,7 @@ constexpr float kMaxTrialCells = 16.f;
 // The synthesis is refused when more than kMaxForeignShare of its cells have a colour that fewer
 // than 2 % of the rim's cells show within kForeignDeltaE: a piece of a tape line pasted into a
 // plain wall's hole (room_rescan_donor holes 0 and 3: 3.5 % and 12.9 %, against at most 2.6 % on
-// the ten synthesized holes that beat the harmonic colour; docs/fill.md, "Session 17").
+// the 12 other holes the held-out test chose; docs/fill.md, "Session 17").
 constexpr float kForeignDeltaE = 15.f;
 constexpr double kMaxForeignShare = 0.03;
 
