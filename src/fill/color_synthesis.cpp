@@ -25,7 +25,7 @@ constexpr float kTrialRadii = 0.6f;
 constexpr float kMaxTrialCells = 16.f;
 // The synthesis is refused when more than kMaxForeignShare of its cells have a colour that fewer
 // than 2 % of the rim's cells show within kForeignDeltaE: a piece of a tape line pasted into a
-// plain wall's hole (room_rescan_donor holes 0 and 3: 3.5 % and 12.9 %, against at most 2.6 % on
+// plain wall's hole (room_rescan_donor holes 0 and 3: 3.6 % and 9.6 %, against at most 2.1 % on
 // the 12 other holes the held-out test chose; docs/fill.md, "Session 17").
 constexpr float kForeignDeltaE = 15.f;
 constexpr double kMaxForeignShare = 0.03;
@@ -190,6 +190,7 @@ void synthesize_hole_colors(const FillPreparation::Impl& s, const HoleSetup& h,
   if (rep.chosen) {
     filled = grid;
     inpaint_exemplar(filled, ex);
+    blend_into_rim(grid, filled);
     rep.foreign_share = foreign_share(grid, filled, ex.half_width, kForeignDeltaE);
     rep.chosen = rep.foreign_share <= kMaxForeignShare;
   }

@@ -275,19 +275,26 @@ ExemplarResult inpaint_exemplar(ColorGrid& g, const ExemplarOptions& options) {
   return res;
 }
 
-std::size_t inpaint_harmonic(ColorGrid& g) {
-  // The Target cells connected (4-neighbours, through Target cells) to a Known cell: elsewhere
-  // the Laplace equation has no boundary value.
+namespace {
+
+/// Solves, over the cells of `region` connected (4-neighbours, through the region) to a Known
+/// cell outside it, Σ_j (f_i − f_j) = Σ_j (s_i − s_j) over region neighbours j and
+/// Σ_j (f_i − c_j) = 0 over Known neighbours j outside it (c_j their colours): the harmonic
+/// fill when `guidance` is null (s = 0), else Pérez et al.'s seamless cloning of the field s
+/// with no gradient across the rim. The solved cells become Known with colour f.
+std::size_t solve_on_grid(ColorGrid& g, const std::vector<std::uint8_t>& region,
+                          const std::vector<Vec3f>* guidance) {
   const std::size_t n = g.state.size();
   std::vector<int> index(n, -1);
   std::vector<int> cells;
   std::deque<int> queue;
   const int step[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  auto outside_known = [&](int x, int y) { return known(g, x, y) && !region[g.at(x, y)]; };
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x) {
-      if (g.state[g.at(x, y)] != ColorGrid::Target) continue;
+      if (!region[g.at(x, y)]) continue;
       for (const auto& st : step)
-        if (known(g, x + st[0], y + st[1])) {
+        if (outside_known(x + st[0], y + st[1])) {
           index[g.at(x, y)] = int(cells.size());
           cells.push_back(int(g.at(x, y)));
           queue.push_back(int(g.at(x, y)));
@@ -302,7 +309,7 @@ std::size_t inpaint_harmonic(ColorGrid& g) {
       const int qx = x + st[0], qy = y + st[1];
       if (!inside(g, qx, qy)) continue;
       const std::size_t q = g.at(qx, qy);
-      if (g.state[q] == ColorGrid::Target && index[q] < 0) {
+      if (region[q] && index[q] < 0) {
         index[q] = int(cells.size());
         cells.push_back(int(q));
         queue.push_back(int(q));
@@ -319,11 +326,14 @@ std::size_t inpaint_harmonic(ColorGrid& g) {
       const int qx = x + st[0], qy = y + st[1];
       if (!inside(g, qx, qy)) continue;
       const std::size_t q = g.at(qx, qy);
-      if (g.state[q] == ColorGrid::Known) {
+      if (outside_known(qx, qy)) {
         rhs.row(Eigen::Index(i)) += g.colors[q].cast<double>().transpose();
         degree += 1;
       } else if (index[q] >= 0) {
         entries.emplace_back(int(i), index[q], -1.0);
+        if (guidance)
+          rhs.row(Eigen::Index(i)) +=
+              ((*guidance)[cells[i]] - (*guidance)[q]).cast<double>().transpose();
         degree += 1;
       }
     }
@@ -340,6 +350,23 @@ std::size_t inpaint_harmonic(ColorGrid& g) {
     g.state[cells[i]] = ColorGrid::Known;
   }
   return cells.size();
+}
+
+}  // namespace
+
+std::size_t inpaint_harmonic(ColorGrid& g) {
+  std::vector<std::uint8_t> region(g.state.size(), 0);
+  for (std::size_t i = 0; i < region.size(); ++i)
+    region[i] = g.state[i] == ColorGrid::Target;
+  return solve_on_grid(g, region, nullptr);
+}
+
+std::size_t blend_into_rim(const ColorGrid& before, ColorGrid& filled) {
+  std::vector<std::uint8_t> region(before.state.size(), 0);
+  for (std::size_t i = 0; i < region.size(); ++i)
+    region[i] = before.state[i] == ColorGrid::Target && filled.state[i] == ColorGrid::Known;
+  const std::vector<Vec3f> guidance = filled.colors;
+  return solve_on_grid(filled, region, &guidance);
 }
 
 ColorMethodTrial compare_color_methods(const ColorGrid& grid, float radius_cells, int trials,
@@ -377,8 +404,10 @@ ColorMethodTrial compare_color_methods(const ColorGrid& grid, float radius_cells
         }
     ColorGrid harmonic = trial;
     inpaint_harmonic(harmonic);
+    const ColorGrid hidden_grid = trial;
     const ExemplarResult ex = inpaint_exemplar(trial, options);
     if (ex.remaining > 0) continue;
+    blend_into_rim(hidden_grid, trial);
     double th = 0, ts = 0;
     std::size_t tc = 0;
     for (int i : hidden) {

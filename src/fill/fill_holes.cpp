@@ -283,8 +283,9 @@ HoleOutput fill_one(const FillPreparation::Impl& s, const Hole& hole, const Hole
   cover_remainder(s, h, options, out);
   rep.remainder_seconds = seconds_since(t_remainder);
   if (s.cloud.has_colors() && (!context_done || harmonic_color)) {
-    continue_rim_texture(s, options.rim_texture_spacings * s.spacing, out);
     synthesize_hole_colors(s, h, options, out);
+    // After the synthesis too: its patches match the rim's pattern, not each rim point's colour.
+    continue_rim_texture(s, options.rim_texture_spacings * s.spacing, out);
     const ColorSynthesisReport& cs = rep.color_synthesis;
     if (cs.chosen) {
       std::ostringstream why;

@@ -63,6 +63,12 @@ std::vector<int> rim_cells(const ColorGrid& grid, int reach);
 /// a plain wall's hole, as Criminisi et al.'s match on a patch's known part allows.
 double foreign_share(const ColorGrid& before, const ColorGrid& filled, int reach, float min_de);
 
+/// Blends an exemplar fill into its rim (the paper's colour correction, §6.3, on the grid):
+/// the cells that were Target in `before` and are Known in `filled` are solved for colours
+/// with the filled colours' differences between neighbours and no step to the Known cells
+/// around them (Pérez, Gangnet and Blake's seamless cloning). Returns the cells solved.
+std::size_t blend_into_rim(const ColorGrid& before, ColorGrid& filled);
+
 /// CIE 1976 ΔE between two sRGB colours in [0, 1] (D65).
 float delta_e76(const Vec3f& a, const Vec3f& b);
 
