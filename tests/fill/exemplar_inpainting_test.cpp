@@ -142,6 +142,29 @@ TEST(ExemplarInpainting, TapePastedIntoAPlainHoleIsForeignAndTapeAcrossTheRimIsN
   EXPECT_FALSE(rim_cells(crossed, 6).empty());
 }
 
+TEST(ExemplarInpainting, BlendingIntoTheRimRemovesAnOffsetAndKeepsThePattern) {
+  // A plain wall with a tape square inside the hole, away from its rim.
+  ColorGrid truth(60, 60);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 60; ++x) {
+      truth.colors[truth.at(x, y)] = std::abs(x - 30) <= 3 && std::abs(y - 30) <= 3 ? kTape : kWall;
+      truth.state[truth.at(x, y)] = ColorGrid::Known;
+    }
+  ColorGrid before = truth;
+  const auto cells = punch(before, 30, 30, 11);
+  // The pattern, right inside, but 0.08 too bright: a step at the rim.
+  ColorGrid filled = before;
+  for (std::size_t c : cells) {
+    filled.state[c] = ColorGrid::Known;
+    filled.colors[c] = truth.colors[c] + Vec3f::Constant(0.08f);
+  }
+  EXPECT_EQ(blend_into_rim(before, filled), cells.size());
+  float worst = 0;
+  for (std::size_t c : cells)
+    worst = std::max(worst, (filled.colors[c] - truth.colors[c]).norm());
+  EXPECT_LT(worst, 1e-4f);
+}
+
 TEST(ExemplarInpainting, NoRoomForATrialReportsNone) {
   ColorGrid g = taped_wall(30, 5, 0.3f);
   punch(g, 14.5f, 14.5f, 12);
