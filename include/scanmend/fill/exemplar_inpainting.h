@@ -78,9 +78,10 @@ struct ColorMethodTrial {
   double synthesized_de = 0;  ///< the same for the exemplar fill
 };
 
-/// Hides up to `trials` discs of `radius_cells` of Known cells (at evenly spaced positions of
-/// the cells whose disc and patch margin are Known), fills each by both methods and compares
-/// them with the hidden colours: the hole's context judges which predicts it.
+/// Hides up to `trials` discs of `radius_cells` of Known cells (centred on cells evenly spaced,
+/// in row order, among those whose disc and half a patch around it are Known; the Target cells
+/// take no part), fills each by both methods (the exemplar fill blended into its rim) and
+/// compares them with the hidden colours: the hole's context judges which predicts it.
 ColorMethodTrial compare_color_methods(const ColorGrid& grid, float radius_cells, int trials,
                                        const ExemplarOptions& options = {});
 
