@@ -36,7 +36,8 @@ nlohmann::json candidates_to_json(const std::vector<Candidate>& list, const Poin
   return a;
 }
 
-/// null when the hole's colour was copied (or the scan has none): no synthesis was considered.
+/// null when no synthesis was considered: the colour was copied, the scan has none, or
+/// FillOptions::color_synthesis_margin is 0.
 nlohmann::json synthesis_to_json(const ColorSynthesisReport& c) {
   if (!c.tried) return nullptr;
   return {{"chosen", c.chosen},

@@ -57,10 +57,10 @@ std::size_t inpaint_harmonic(ColorGrid& grid);
 /// the hole's rim on the grid, in index order.
 std::vector<int> rim_cells(const ColorGrid& grid, int reach);
 
-/// The share of the Target cells of `before` that `filled` gave a colour farther than `min_de`
-/// (ΔE76) from every colour of the rim (rim_cells(before, reach), at most 1024 of them): colour
-/// the synthesis brought into the hole from beyond its rim — a piece of a tape line pasted into
-/// a plain wall's hole, as Criminisi et al.'s match on a patch's known part allows.
+/// The share of the Target cells of `before` that `filled` gave a colour that fewer than 2 % of
+/// the rim's colours (rim_cells(before, reach), at most 1024 of them) lie within `min_de` (ΔE76)
+/// of: colour the synthesis brought into the hole from beyond its rim — a piece of a tape line
+/// pasted into a plain wall's hole, as Criminisi et al.'s match on a patch's known part allows.
 double foreign_share(const ColorGrid& before, const ColorGrid& filled, int reach, float min_de);
 
 /// Blends an exemplar fill into its rim (the paper's colour correction, §6.3, on the grid):

@@ -44,15 +44,14 @@ struct ChosenPatch {
   bool refined = false;
 };
 
-/// What happened at one hole.
 /// The colour synthesis of a hole whose colour is not copied (FillOptions::
 /// color_synthesis_margin; docs/fill.md, "Session 17: colour that continues").
 struct ColorSynthesisReport {
   bool tried = false;   ///< the context was rasterized and tested
   bool chosen = false;  ///< the new points' colours are the exemplar fill's
   int trials = 0;       ///< held-out discs of the context (0: none fitted in it)
-  /// Share of the synthesized cells 15 ΔE from every rim colour (exemplar_inpainting.h
-  /// foreign_share); above 3 % the synthesis is refused (docs/fill.md, "Session 17").
+  /// Share of the synthesized cells whose colour fewer than 2 % of the rim's cells show within
+  /// 15 ΔE (exemplar_inpainting.h foreign_share); above 3 % the synthesis is refused.
   double foreign_share = 0;
   double harmonic_de = 0, synthesized_de = 0;  ///< their mean ΔE76 by either method
   int grid_width = 0, grid_height = 0;
@@ -61,6 +60,7 @@ struct ColorSynthesisReport {
   double seconds = 0;
 };
 
+/// What happened at one hole.
 struct HoleFillReport {
   int hole_id = 0;
   FillMethod method = FillMethod::Context;  ///< the method that filled it
