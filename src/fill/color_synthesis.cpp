@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 
 #include "fill_internal.h"
 #include "scanmend/fill/exemplar_inpainting.h"
@@ -38,30 +37,12 @@ struct CellIndex {
 /// one, found breadth first: the grid is finer than the scan's rows (area_spacing), and the
 /// patches match at the rim's sample spacing, where a tape line is 6–8 cells wide.
 void close_sampling_gaps(ColorGrid& g, int reach) {
-  std::vector<int> depth(g.state.size(), -1);
-  std::deque<int> queue;
-  for (std::size_t i = 0; i < g.state.size(); ++i)
-    if (g.state[i] == ColorGrid::Known) {
-      depth[i] = 0;
-      queue.push_back(int(i));
+  const std::vector<int> source = grow_from(g, ColorGrid::Known, 1u << ColorGrid::Empty, reach);
+  for (std::size_t i = 0; i < source.size(); ++i)
+    if (source[i] >= 0 && g.state[i] == ColorGrid::Empty) {
+      g.colors[i] = g.colors[source[i]];
+      g.state[i] = ColorGrid::Known;
     }
-  while (!queue.empty()) {
-    const int c = queue.front();
-    queue.pop_front();
-    if (depth[c] >= reach) continue;
-    const int x = c % g.width, y = c / g.width;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int qx = x + dx, qy = y + dy;
-        if (qx < 0 || qy < 0 || qx >= g.width || qy >= g.height) continue;
-        const std::size_t q = g.at(qx, qy);
-        if (depth[q] >= 0 || g.state[q] != ColorGrid::Empty) continue;
-        depth[q] = depth[c] + 1;
-        g.colors[q] = g.colors[c];
-        g.state[q] = ColorGrid::Known;
-        queue.push_back(int(q));
-      }
-  }
 }
 
 /// Marks the new points' cells and their 8 neighbours Target, then the Empty cells mostly

@@ -109,31 +109,39 @@ struct Offset {
 
 }  // namespace
 
-std::vector<int> rim_cells(const ColorGrid& g, int reach) {
-  std::vector<int> depth(g.state.size(), -1);
+std::vector<int> grow_from(const ColorGrid& g, ColorGrid::State seed, unsigned through, int reach) {
+  std::vector<int> source(g.state.size(), -1), depth(g.state.size(), -1);
   std::deque<int> queue;
   for (std::size_t i = 0; i < g.state.size(); ++i)
-    if (g.state[i] == ColorGrid::Target) {
+    if (g.state[i] == seed) {
+      source[i] = int(i);
       depth[i] = 0;
       queue.push_back(int(i));
     }
-  std::vector<int> rim;
   while (!queue.empty()) {
     const int c = queue.front();
     queue.pop_front();
-    if (g.state[c] == ColorGrid::Known) rim.push_back(c);
     if (depth[c] >= reach) continue;
     const int x = c % g.width, y = c / g.width;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         if (!inside(g, x + dx, y + dy)) continue;
         const std::size_t q = g.at(x + dx, y + dy);
-        if (depth[q] >= 0 || g.state[q] == ColorGrid::Empty) continue;
+        if (depth[q] >= 0 || !(through & (1u << g.state[q]))) continue;
         depth[q] = depth[c] + 1;
+        source[q] = source[c];
         queue.push_back(int(q));
       }
   }
-  std::sort(rim.begin(), rim.end());
+  return source;
+}
+
+std::vector<int> rim_cells(const ColorGrid& g, int reach) {
+  const std::vector<int> source =
+      grow_from(g, ColorGrid::Target, (1u << ColorGrid::Known) | (1u << ColorGrid::Target), reach);
+  std::vector<int> rim;
+  for (std::size_t i = 0; i < source.size(); ++i)
+    if (source[i] >= 0 && g.state[i] == ColorGrid::Known) rim.push_back(int(i));
   return rim;
 }
 

@@ -165,6 +165,16 @@ TEST(ExemplarInpainting, BlendingIntoTheRimRemovesAnOffsetAndKeepsThePattern) {
   EXPECT_LT(worst, 1e-4f);
 }
 
+TEST(ExemplarInpainting, GrowthReachesCellsWithinItsStepsThroughAllowedStates) {
+  ColorGrid g(7, 1);  // K E E T E E K: seeds at both ends, through Empty only
+  g.state = {ColorGrid::Known, ColorGrid::Empty, ColorGrid::Empty, ColorGrid::Target,
+             ColorGrid::Empty, ColorGrid::Empty, ColorGrid::Known};
+  const std::vector<int> one = grow_from(g, ColorGrid::Known, 1u << ColorGrid::Empty, 1);
+  EXPECT_EQ(one, (std::vector<int>{0, 0, -1, -1, -1, 6, 6}));
+  const std::vector<int> far = grow_from(g, ColorGrid::Known, 1u << ColorGrid::Empty, 5);
+  EXPECT_EQ(far, (std::vector<int>{0, 0, 0, -1, 6, 6, 6}));  // the Target cell blocks
+}
+
 TEST(ExemplarInpainting, NoRoomForATrialReportsNone) {
   ColorGrid g = taped_wall(30, 5, 0.3f);
   punch(g, 14.5f, 14.5f, 12);

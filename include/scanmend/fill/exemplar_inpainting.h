@@ -53,6 +53,13 @@ ExemplarResult inpaint_exemplar(ColorGrid& grid, const ExemplarOptions& options 
 /// Returns the cells filled.
 std::size_t inpaint_harmonic(ColorGrid& grid);
 
+/// Breadth-first growth over 8-neighbours (chessboard steps) from every cell in state `seed`
+/// through cells whose state has its bit (1 << state) set in `through`, at most `reach` steps:
+/// per cell, the seed it was first reached from (itself for a seed; row order breaks ties),
+/// −1 where not reached.
+std::vector<int> grow_from(const ColorGrid& grid, ColorGrid::State seed, unsigned through,
+                           int reach);
+
 /// The Known cells within `reach` cells (chessboard, through non-Empty cells) of a Target cell:
 /// the hole's rim on the grid, in index order.
 std::vector<int> rim_cells(const ColorGrid& grid, int reach);
